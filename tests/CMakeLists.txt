@@ -41,3 +41,6 @@ catch_discover_tests(iksph_verification_tests PROPERTIES LABELS verification)
 add_test(NAME cli_run_check_and_refusals
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_cli.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_run_check_and_refusals PROPERTIES LABELS cases)
+add_test(NAME cli_bad_scenes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_bad_scenes.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_bad_scenes PROPERTIES LABELS cases)

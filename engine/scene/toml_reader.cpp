@@ -7,12 +7,21 @@ namespace iksph {
 
 namespace {
 
+// The value as the message quotes it: one line, numbers as a user would write them.
 std::string describe(const toml::node& n) {
   if (n.is_table()) return "a table";
+  if (const auto* array = n.as_array()) {
+    std::string out = "[";
+    for (std::size_t k = 0; k < array->size(); ++k)
+      out += (k ? ", " : "") + describe(*array->get(k));
+    return out + "]";
+  }
   std::ostringstream out;
   if (n.is_floating_point()) {
     out.precision(10);
     out << n.value<double>().value();
+  } else if (n.is_string()) {
+    out << '\'' << n.value<std::string>().value() << '\'';
   } else {
     n.visit([&out](const auto& v) { out << v; });
   }

@@ -2,6 +2,7 @@ add_library(iksph_engine
   particles/particle_store.cpp
   neighbours/cell_grid.cpp
   sim/simulation.cpp
+  sim/simulation_checks.cpp
   scene/toml_reader.cpp
   scene/scene_parser.cpp
   scene/scene_writer.cpp

@@ -25,4 +25,21 @@ struct PositionView {
   }
 };
 
+// The D component arrays of a vector field.
+template <int D>
+std::array<Real*, D> vector_field(ParticleStore<D>& s, Field f) {
+  std::array<Real*, D> out;
+  for (int d = 0; d < D; ++d)
+    out[d] = s.real(f, d).data();
+  return out;
+}
+
+template <int D>
+std::array<const Real*, D> vector_field(const ParticleStore<D>& s, Field f) {
+  std::array<const Real*, D> out;
+  for (int d = 0; d < D; ++d)
+    out[d] = s.real(f, d).data();
+  return out;
+}
+
 }  // namespace iksph

@@ -101,6 +101,7 @@ struct Scene {
   double damping = 0;  // 1/s
   Coupling coupling = Coupling::paper;
   TimeStepParameters time_step;
+  FaultChecks checks;
   SceneOutput output;
   std::optional<SceneGeostatic> geostatic;
   std::optional<SceneWalls> walls;

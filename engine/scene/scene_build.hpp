@@ -137,6 +137,7 @@ PhysicsParameters<D> build_parameters(const Scene& scene) {
   p.damping = scene.damping;
   p.coupling = scene.coupling;
   p.time_step = scene.time_step;
+  p.checks = scene.checks;
   return p;
 }
 

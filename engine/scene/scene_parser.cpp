@@ -268,6 +268,18 @@ void read_time_step(const TomlReader& r, Scene& scene) {
   r.reject_unknown_keys();
 }
 
+void read_checks(const TomlReader& r, Scene& scene) {
+  auto& c = scene.checks;
+  c.max_move = r.number("max_move", 1.0);
+  r.require("max_move", c.max_move > 0, c.max_move, "> 0 (smoothing lengths per step)");
+  c.overlap_fraction = r.number("overlap_fraction", 0.05);
+  r.require("overlap_fraction", c.overlap_fraction >= 0 && c.overlap_fraction < 1,
+            c.overlap_fraction, "in [0, 1) (smoothing lengths; 0: not checked)");
+  c.overlap_every = static_cast<int>(r.integer("overlap_every", 10));
+  r.require("overlap_every", c.overlap_every > 0, c.overlap_every, "> 0 (steps)");
+  r.reject_unknown_keys();
+}
+
 // Memory the particle arrays will take, against what the machine has: refused before any
 // allocation. About 60 arrays of 8 bytes each at most.
 void check_size(const Scene& scene, const TomlReader& root) {
@@ -395,6 +407,7 @@ Scene read_scene(const toml::table& doc, const std::string& source) {
     meta.fail("effects", "cracks need the effect 'cracks'");
   read_physics(root.table("physics"), scene);
   read_time_step(root.table("time_step"), scene);
+  read_checks(root.table("checks"), scene);
   const TomlReader out = root.table("output");
   scene.output.frame_every = out.integer("frame_every", 0);
   scene.output.history_every = out.integer("history_every", 10);
@@ -419,10 +432,58 @@ Scene read_scene(const toml::table& doc, const std::string& source) {
   return scene;
 }
 
+// Scene files are ASCII outside comments and one-line strings. Beyond the rule's own
+// clarity, it keeps toml++ 3.3 (Debian 12) off a path that is undefined behaviour: its
+// whitespace test reaches __builtin_unreachable for characters U+00A1..U+0499 (found by
+// fuzzing), and it tests for whitespace wherever a value or key may end.
+void refuse_stray_non_ascii(const std::string& text, const std::string& source_name) {
+  enum class In { code, comment, basic, literal } in = In::code;
+  int line = 1;
+  char last_token = '\n';  // the last character of code that is not a blank
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (c == '\n') {
+      ++line;
+      last_token = '\n';
+      in = In::code;  // comments and one-line strings end here (an open string is toml++'s)
+      continue;
+    }
+    const bool triple_quote = text.compare(k, 3, "\"\"\"") == 0 || text.compare(k, 3, "'''") == 0;
+    if (in == In::code && triple_quote) {
+      k += 2;  // a multi-line string's text is held to the rule for code: ASCII only
+      continue;
+    }
+    if (in == In::code) {
+      // A quote opens a string only where a key or value may begin; inside a bare value it is
+      // just another character of it to toml++.
+      const bool string_may_begin =
+          std::string_view("\n=[,{.").find(last_token) != std::string_view::npos;
+      if (c == '#') in = In::comment;
+      if (c == '"' && string_may_begin) in = In::basic;
+      if (c == '\'' && string_may_begin) in = In::literal;
+      if (c != ' ' && c != '\t') last_token = c;
+    } else if (in == In::basic) {
+      if (c == '\\' && k + 1 < text.size() && text[k + 1] != '\n')
+        ++k;  // an escaped character, the quote included
+      else if (c == '"')
+        in = In::code;
+    } else if (in == In::literal && c == '\'') {
+      in = In::code;
+    }
+    if (in == In::code && static_cast<unsigned char>(c) >= 0x80) {
+      throw InputError(source_name + ":" + std::to_string(line) +
+                       ": a non-ASCII character outside a comment or a one-line string");
+    }
+  }
+}
+
 }  // namespace
 
 Scene parse_scene_text(const std::string& text, const std::string& source_name,
                        const std::vector<std::string>& overrides) {
+  if (text.find('\0') != std::string::npos)
+    throw InputError(source_name + ": not a scene file (binary data)");
+  refuse_stray_non_ascii(text, source_name);
   toml::table doc;
   try {
     doc = toml::parse(text, source_name);
@@ -461,10 +522,7 @@ Scene parse_scene_file(const std::string& path, const std::vector<std::string>& 
   if (!in) throw InputError(path + ": cannot open the scene file");
   std::stringstream text;
   text << in.rdbuf();
-  const std::string content = text.str();
-  if (content.find('\0') != std::string::npos)
-    throw InputError(path + ": not a scene file (binary data)");
-  return parse_scene_text(content, path, overrides);
+  return parse_scene_text(text.str(), path, overrides);
 }
 
 long estimated_particle_count(const Scene& scene) {

@@ -12,8 +12,10 @@ std::string describe(const toml::node& n) {
   if (n.is_table()) return "a table";
   if (const auto* array = n.as_array()) {
     std::string out = "[";
-    for (std::size_t k = 0; k < array->size(); ++k)
-      out += (k ? ", " : "") + describe(*array->get(k));
+    for (std::size_t k = 0; k < array->size(); ++k) {
+      if (k) out += ", ";
+      out += describe(*array->get(k));
+    }
     return out + "]";
   }
   std::ostringstream out;

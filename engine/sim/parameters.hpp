@@ -35,6 +35,17 @@ struct TimeStepParameters {
   Real collapse_fraction = 1e-3;
 };
 
+// Faults a step is checked for, beyond non-finite values and a collapsing time step: motion
+// that no stable step produces. Defaults a scene may override in its [checks] table.
+struct FaultChecks {
+  // A particle moving farther than this many h in one step: the step is far too large (the
+  // CFL criterion keeps a step's move below C_cfl h).
+  Real max_move = 1;
+  // Two particles closer than this many h overlap (0: not checked), every overlap_every steps.
+  Real overlap_fraction = 0.05;
+  int overlap_every = 10;
+};
+
 template <int D>
 struct PhysicsParameters {
   Real dx = 0;         // initial particle spacing, m
@@ -47,6 +58,7 @@ struct PhysicsParameters {
   Real damping = 0;  // zeta in dv/dt -= zeta v, 1/s
   Coupling coupling = Coupling::paper;
   TimeStepParameters time_step;
+  FaultChecks checks;
 
   Real h() const { return h_ratio * dx; }
 };

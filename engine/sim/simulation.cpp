@@ -21,22 +21,6 @@ constexpr Index role_of(Role r) {
   return static_cast<Index>(r);
 }
 
-template <int D>
-std::array<Real*, D> vector_field(ParticleStore<D>& s, Field f) {
-  std::array<Real*, D> out;
-  for (int d = 0; d < D; ++d)
-    out[d] = s.real(f, d).data();
-  return out;
-}
-
-template <int D>
-std::array<const Real*, D> vector_field(const ParticleStore<D>& s, Field f) {
-  std::array<const Real*, D> out;
-  for (int d = 0; d < D; ++d)
-    out[d] = s.real(f, d).data();
-  return out;
-}
-
 // L_i M_i^-1, with the inverse moment of gradient_correction.
 template <int D>
 Mat<D> corrected_gradient(const Mat<D>& l,
@@ -201,6 +185,9 @@ void Simulation<D>::step() {
   if (effects_.has(Effect::stress_boundary)) reset_stress_boundaries();
   if (effects_.has(Effect::failure)) mark_failures();
   check_finite();
+  check_motion(dt);
+  const auto& checks = parameters_.checks;
+  if (checks.overlap_fraction > 0 && steps_ % checks.overlap_every == 0) check_overlap();
 }
 
 template <int D>
@@ -552,25 +539,6 @@ void Simulation<D>::mark_failures() {
     mode[i] = static_cast<Index>(m);
     step[i] = now;
   });
-}
-
-template <int D>
-void Simulation<D>::check_finite() const {
-  const auto ids = store_.integer(Field::id);
-  for (Field f : store_.enabled_fields()) {
-    if (info(f).type != FieldType::real || !info(f).persistent) continue;
-    for (int k = 0; k < component_count(f, D); ++k) {
-      const auto c = store_.real(f, k);
-      if (!any_particle(store_.size(), [&](Index i) { return !std::isfinite(c[i]); })) continue;
-      for (Index i = 0; i < store_.size(); ++i)
-        if (!std::isfinite(c[i])) {
-          std::ostringstream msg;
-          msg << "step " << steps_ << ": particle " << ids[i] << ": " << info(f).name
-              << " component " << k << " is " << c[i];
-          throw NumericalFault(msg.str());
-        }
-    }
-  }
 }
 
 template <int D>

@@ -53,6 +53,18 @@ class Simulation {
   PhaseTimer& timer() { return timer_; }
   std::size_t pair_evaluations() const { return pair_evaluations_; }
 
+  // Everything a run continues from: the particles with every field, and the integrator's
+  // scalars. Restoring a snapshot and stepping gives the same bits as never having stopped.
+  struct Snapshot {
+    ParticleStore<D> particles;
+    Real time = 0, last_dt = 0, first_dt = 0;
+    long steps = 0;
+    std::size_t pair_evaluations = 0;
+  };
+  Snapshot snapshot() const;
+  // Throws InputError when the snapshot's fields are not this simulation's.
+  void restore(Snapshot s);
+
   // Removes the particles of excavation part `part` (the killing particle method); the ids of
   // the others do not change. Returns how many left.
   Index excavate(Index part);
@@ -86,6 +98,8 @@ class Simulation {
   void finish_rates(Real dt);
   void correct(Real dt);
   void check_finite() const;
+  void check_motion(Real dt) const;
+  void check_overlap();
   void mark_failures();
   void reset_stress_boundaries();
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "engine/core/error.hpp"
 #include "tests/support/bodies.hpp"
 
 using namespace iksph;
@@ -14,7 +15,7 @@ constexpr Real kDx = 0.01;
 
 // A 20 x 20 block held in uniform hydrostatic tension (density 5 % below rho0, p = -42 kPa)
 // by three fixed layers all round, with velocities perturbed by 1 mm/s.
-Simulation<2> block_in_tension(bool artificial_stress) {
+Simulation<2> block_in_tension(bool artificial_stress, Real overlap_fraction = 0) {
   const int n = 20;
   const Real side = n * kDx, frame = 3 * kDx;
   ParticleStore<2> store;
@@ -35,6 +36,7 @@ Simulation<2> block_in_tension(bool artificial_stress) {
   }
   PhysicsParameters<2> p;
   p.dx = kDx;
+  p.checks.overlap_fraction = overlap_fraction;
   EffectSet effects{Effect::viscosity};
   if (artificial_stress) effects.on(Effect::artificial_stress);
   return Simulation<2>(std::move(store), {test::soft_solid()}, effects, p);
@@ -67,6 +69,25 @@ TEST_CASE("artificial stress keeps a body in tension from clumping", "[physics][
   // Measured 0.05 dx without (particles pair up: the tensile instability) and 0.87 dx with it.
   CHECK(plain_gap < 0.3);
   CHECK(guarded_gap > 0.7);
+}
+
+TEST_CASE("the overlap check stops the clumping body with a diagnosis", "[physics][hard][fault]") {
+  // The same clumping body with the default check (pairs closer than 0.05 h): the run stops
+  // with the two particles named, long before 1500 steps; the guarded body never trips it.
+  Simulation<2> plain = block_in_tension(false, FaultChecks{}.overlap_fraction);
+  Simulation<2> guarded = block_in_tension(true, FaultChecks{}.overlap_fraction);
+  std::string fault;
+  try {
+    for (int s = 0; s < 1500; ++s)
+      plain.step();
+  } catch (const NumericalFault& e) {
+    fault = e.what();
+  }
+  REQUIRE_THAT(fault, Catch::Matches("step [0-9]+: particles [0-9]+ and [0-9]+ overlap: .*"));
+  INFO("the plain body tripped at step " << plain.steps());
+  CHECK(plain.steps() < 1500);
+  for (int s = 0; s < 1500; ++s)
+    guarded.step();
 }
 
 TEST_CASE("a hundredfold stiffness contrast runs 5000 steps with bounded energy",

@@ -120,6 +120,24 @@ TEST_CASE("an error names the line of the offending key", "[scene]") {
       Catch::StartsWith("x.toml:12: materials[0].poisson_ratio = 0.7:"));
 }
 
+TEST_CASE("non-ASCII text is allowed in comments and one-line strings only", "[scene]") {
+  // UTF-8 for "Böschung" and "µm": a user's own words in names and comments are fine.
+  const std::string o_umlaut = "\xc3\xb6", micro = "\xc2\xb5";
+  const Scene named = parse_scene_text(
+      replaced("name = \"block\"", "name = \"B" + o_umlaut + "schung\"  # " + micro + "m"),
+      "x.toml");
+  REQUIRE(named.bodies[0].name == "B" + o_umlaut + "schung");
+  REQUIRE_NOTHROW(
+      parse_scene_text(replaced("name = \"t\"", "name = 'B" + o_umlaut + "'"), "x.toml"));
+  // Elsewhere (a unit after a number, a bare key) it is refused on its line (line 4: spacing).
+  REQUIRE_THROWS_WITH(
+      parse_scene_text(replaced("spacing = 0.1", "spacing = 0.1 " + micro + "m"), "x.toml"),
+      "x.toml:4: a non-ASCII character outside a comment or a one-line string");
+  // A quote inside a bare value does not open a string (toml++ reads it as part of the value).
+  require_refused(replaced("spacing = 0.1", "spacing = 0.1x\"" + micro + "\""), "non-ASCII");
+  require_refused(replaced("spacing = 0.1", "spacing = \"\"\"" + micro + "\"\"\""), "non-ASCII");
+}
+
 TEST_CASE("excavation parts are checked against the domain, the stages and the particles",
           "[scene][excavation]") {
   const std::string part = R"(

@@ -1,0 +1,115 @@
+// What a step is checked for (non-finite values, motion no stable step makes, overlapping
+// particles) and the snapshots a run is continued from.
+#include <cmath>
+#include <sstream>
+
+#include "engine/core/error.hpp"
+#include "engine/core/parallel.hpp"
+#include "engine/neighbours/pair_loop.hpp"
+#include "engine/particles/views.hpp"
+#include "engine/sim/simulation.hpp"
+
+namespace iksph {
+
+template <int D>
+void Simulation<D>::check_finite() const {
+  const auto ids = store_.integer(Field::id);
+  for (Field f : store_.enabled_fields()) {
+    if (info(f).type != FieldType::real || !info(f).persistent) continue;
+    for (int k = 0; k < component_count(f, D); ++k) {
+      const auto c = store_.real(f, k);
+      if (!any_particle(store_.size(), [&](Index i) { return !std::isfinite(c[i]); })) continue;
+      for (Index i = 0; i < store_.size(); ++i)
+        if (!std::isfinite(c[i])) {
+          std::ostringstream msg;
+          msg << "step " << steps_ << ": particle " << ids[i] << ": " << info(f).name
+              << " component " << k << " is " << c[i];
+          throw NumericalFault(msg.str());
+        }
+    }
+  }
+}
+
+template <int D>
+void Simulation<D>::check_motion(Real dt) const {
+  const auto vh = vector_field(store_, Field::half_velocity);
+  auto move2 = [&](Index i) {
+    Real v2 = 0;
+    for (int d = 0; d < D; ++d)
+      v2 += vh[d][i] * vh[d][i];
+    return v2 * dt * dt;
+  };
+  const Real limit = parameters_.checks.max_move * kernel_.h();
+  if (max_over_particles(store_.size(), move2, Real(0)) <= limit * limit) return;
+  // The first such particle in id order, so the message does not depend on the storage order.
+  const auto ids = store_.integer(Field::id);
+  Index worst = -1;
+  for (Index i = 0; i < store_.size(); ++i)
+    if (move2(i) > limit * limit && (worst < 0 || ids[i] < ids[worst])) worst = i;
+  std::ostringstream msg;
+  msg << "step " << steps_ << ": particle " << ids[worst] << ": position moved "
+      << std::sqrt(move2(worst)) << " m in one step, " << std::sqrt(move2(worst)) / kernel_.h()
+      << " h (more than checks.max_move = " << parameters_.checks.max_move
+      << " h): the time step is far too large for the motion";
+  throw NumericalFault(msg.str());
+}
+
+// Pairs closer than overlap_fraction h, found through the step's cell grid (built on the
+// mid-step positions, which differ from the current ones by far less than h).
+template <int D>
+void Simulation<D>::check_overlap() {
+  const Real limit = parameters_.checks.overlap_fraction * kernel_.h();
+  std::vector<Real> closest(store_.size(), std::numeric_limits<Real>::infinity());
+  std::vector<Index> partner(store_.size(), -1);
+  const auto role = store_.integer(Field::role);
+  const Index fixed = static_cast<Index>(Role::fixed);
+  PositionView<D> positions(store_);
+  for_each_pair(grid_, positions, limit, [&](Index i, Index j, const Vec<D>&, Real r2) {
+    if (role[i] == fixed && role[j] == fixed) return;  // never moved: laid apart
+    const Real r = std::sqrt(r2);
+    if (r < closest[i]) closest[i] = r, partner[i] = j;
+    if (r < closest[j]) closest[j] = r, partner[j] = i;
+  });
+  const auto ids = store_.integer(Field::id);
+  Index worst = -1;
+  for (Index i = 0; i < store_.size(); ++i)
+    if (partner[i] >= 0 && (worst < 0 || closest[i] < closest[worst] ||
+                            (closest[i] == closest[worst] && ids[i] < ids[worst])))
+      worst = i;
+  if (worst < 0) return;
+  std::ostringstream msg;
+  msg << "step " << steps_ << ": particles " << ids[worst] << " and " << ids[partner[worst]]
+      << " overlap: position " << closest[worst] << " m apart, " << closest[worst] / kernel_.h()
+      << " h (less than checks.overlap_fraction = " << parameters_.checks.overlap_fraction << " h)";
+  throw NumericalFault(msg.str());
+}
+
+template <int D>
+typename Simulation<D>::Snapshot Simulation<D>::snapshot() const {
+  return {store_, time_, last_dt_, first_dt_, steps_, pair_evaluations_};
+}
+
+template <int D>
+void Simulation<D>::restore(Snapshot s) {
+  if (s.particles.enabled_fields() != store_.enabled_fields())
+    throw InputError("the saved state has other fields than this scene's simulation");
+  store_ = std::move(s.particles);
+  time_ = s.time;
+  last_dt_ = s.last_dt;
+  first_dt_ = s.first_dt;
+  steps_ = s.steps;
+  pair_evaluations_ = s.pair_evaluations;
+}
+
+template void Simulation<2>::check_finite() const;
+template void Simulation<3>::check_finite() const;
+template void Simulation<2>::check_motion(Real) const;
+template void Simulation<3>::check_motion(Real) const;
+template void Simulation<2>::check_overlap();
+template void Simulation<3>::check_overlap();
+template Simulation<2>::Snapshot Simulation<2>::snapshot() const;
+template Simulation<3>::Snapshot Simulation<3>::snapshot() const;
+template void Simulation<2>::restore(Snapshot);
+template void Simulation<3>::restore(Snapshot);
+
+}  // namespace iksph

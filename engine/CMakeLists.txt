@@ -8,6 +8,7 @@ add_library(iksph_engine
   scene/scene_writer.cpp
   io/particle_output.cpp
   io/vtu_writer.cpp
+  io/checkpoint.cpp
   excavation/killing.cpp
 )
 target_include_directories(iksph_engine PUBLIC ${PROJECT_SOURCE_DIR})

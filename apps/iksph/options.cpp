@@ -21,7 +21,8 @@ long to_count(const std::string& flag, const std::string& text) {
 const char* usage() {
   return "usage:\n"
          "  iksph run SCENE [--out DIR] [--threads N] [--set KEY=VALUE]... [--max-steps N]\n"
-         "                  [--quiet] [--trace FILE] [--no-figures]\n"
+         "                  [--quiet] [--trace FILE] [--no-figures] [--checkpoint-every N]\n"
+         "                  [--resume DIR]\n"
          "  iksph check SCENE [--set KEY=VALUE]...\n"
          "  iksph sweep SCENE --vary KEY=V1,V2,... [--out DIR] [--jobs N] [--threads N]\n"
          "                    [--set KEY=VALUE]... [--max-steps N] [--emit slurm|parallel] "
@@ -52,6 +53,10 @@ RunOptions parse_run(const std::vector<std::string>& args) {
       o.trace = value();
     else if (a == "--no-figures")
       o.figures = false;
+    else if (a == "--checkpoint-every")
+      o.checkpoint_every = to_count(a, value());
+    else if (a == "--resume")
+      o.resume = value();
     else if (!a.empty() && a[0] == '-')
       throw InputError("unknown option " + a + "\n" + usage());
     else if (o.scene.empty())
@@ -60,6 +65,8 @@ RunOptions parse_run(const std::vector<std::string>& args) {
       throw InputError("unexpected argument " + a + "\n" + usage());
   }
   if (o.scene.empty()) throw InputError(std::string("run needs a scene file\n") + usage());
+  if (!o.resume.empty() && !o.out.empty() && o.out != o.resume)
+    throw InputError("--resume " + o.resume + " writes into that folder; leave out --out " + o.out);
   return o;
 }
 

@@ -16,6 +16,8 @@ struct RunOptions {
   bool quiet = false;
   std::string trace;  // Chrome trace-event JSON
   bool figures = true;
+  long checkpoint_every = 0;  // 0: no checkpoints
+  std::string resume;         // a results folder to continue from its newest valid checkpoint
 };
 
 struct CheckOptions {

@@ -2,16 +2,20 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "apps/iksph/progress.hpp"
 #include "engine/core/error.hpp"
 #include "engine/io/atomic_file.hpp"
+#include "engine/io/bytes.hpp"
+#include "engine/io/checkpoint.hpp"
 #include "engine/io/particle_output.hpp"
 #include "engine/io/vtu_writer.hpp"
 #include "engine/scene/scene_build.hpp"
@@ -64,59 +68,116 @@ long failed_count(const Simulation<D>& sim) {
   return counts[0] + counts[1];
 }
 
+// What a results folder holds so far, kept in memory so that a checkpoint can carry it.
+struct ResultsState {
+  std::string history;  // history.csv's text
+  std::vector<PvdEntry> frames;
+  std::vector<std::string> labels;  // frames.csv's rows
+};
+
 // Writes frames, history and the summary of one run into its results folder.
 template <int D>
 class Results {
  public:
-  Results(const Scene& scene, fs::path dir)
-      : dir_(std::move(dir)),
-        history_((fs::create_directories(dir_ / "frames"), dir_ / "history.csv")) {
+  Results(const Scene& scene, fs::path dir, ResultsState resumed = {})
+      : dir_(std::move(dir)), state_(std::move(resumed)) {
+    fs::create_directories(dir_ / "frames");
     AtomicFile resolved(dir_ / "scene.resolved.toml");
     resolved.stream() << resolved_scene_toml(scene);
     resolved.commit();
-    history_.stream() << "step,time,dt,stage,kinetic_energy,internal_energy,potential_energy,"
-                         "total_energy,failed,failed_tension,failed_shear\n";
-    history_.stream().precision(12);
+    if (state_.history.empty())
+      state_.history =
+          "step,time,dt,stage,kinetic_energy,internal_energy,potential_energy,"
+          "total_energy,failed,failed_tension,failed_shear\n";
   }
 
   void history_row(const Simulation<D>& sim, const std::string& stage) {
     const Energies e = sim.energies();
-    history_.stream() << sim.steps() << ',' << sim.time() << ',' << sim.last_time_step() << ','
-                      << stage << ',' << e.kinetic << ',' << e.internal << ',' << e.potential << ','
-                      << e.total() << ',' << failed_count(sim) << ',' << failed_by_mode(sim)[0]
-                      << ',' << failed_by_mode(sim)[1] << '\n';
+    std::ostringstream row;
+    row.precision(12);
+    row << sim.steps() << ',' << sim.time() << ',' << sim.last_time_step() << ',' << stage << ','
+        << e.kinetic << ',' << e.internal << ',' << e.potential << ',' << e.total() << ','
+        << failed_count(sim) << ',' << failed_by_mode(sim)[0] << ',' << failed_by_mode(sim)[1]
+        << '\n';
+    state_.history += row.str();
   }
 
   // A frame, labelled with the stage it ends (or "" for a periodic one) in frames.csv.
   void frame(Simulation<D>& sim, const std::string& stage_end = "") {
     auto scope = sim.timer().measure(Phase::output);
     char name[64];
-    std::snprintf(name, sizeof name, "frames/frame_%06zu.vtu", frames_.size());
+    std::snprintf(name, sizeof name, "frames/frame_%06zu.vtu", state_.frames.size());
     write_vtu(dir_ / name, particle_output(sim));
-    frames_.push_back({sim.time(), name});
-    write_pvd(dir_ / "particles.pvd", frames_);
-    labels_.push_back(std::to_string(sim.steps()) + "," + std::to_string(sim.time()) + "," +
-                      stage_end + "," + name);
+    state_.frames.push_back({sim.time(), name});
+    write_pvd(dir_ / "particles.pvd", state_.frames);
+    state_.labels.push_back(std::to_string(sim.steps()) + "," + std::to_string(sim.time()) + "," +
+                            stage_end + "," + name);
     AtomicFile index(dir_ / "frames.csv");
     index.stream() << "step,time,stage_end,file\n";
-    for (const auto& l : labels_)
+    for (const auto& l : state_.labels)
       index.stream() << l << '\n';
     index.commit();
   }
 
-  void finish() { history_.commit(); }
+  void write_history() {
+    AtomicFile file(dir_ / "history.csv");
+    file.stream() << state_.history;
+    file.commit();
+  }
+  const ResultsState& state() const { return state_; }
   const fs::path& dir() const { return dir_; }
 
  private:
   fs::path dir_;
-  AtomicFile history_;
-  std::vector<PvdEntry> frames_;
-  std::vector<std::string> labels_;
+  ResultsState state_;
 };
+
+// Where the schedule stands: the stage, and what an equilibrium or timed stage measures from.
+struct StageCursor {
+  std::size_t stage = 0;
+  bool started = false;  // its excavation done, its start recorded
+  long first_step = 0;
+  double start_time = 0;
+  double peak_kinetic = 0;
+};
+
+std::string program_state(const StageCursor& c, const ResultsState& r) {
+  ByteWriter out;
+  out.put<std::uint64_t>(c.stage);
+  out.put<std::uint8_t>(c.started);
+  out.put<std::int64_t>(c.first_step);
+  out.put(c.start_time);
+  out.put(c.peak_kinetic);
+  out.put_string(r.history);
+  out.put<std::uint64_t>(r.frames.size());
+  for (std::size_t k = 0; k < r.frames.size(); ++k) {
+    out.put(r.frames[k].time);
+    out.put_string(r.frames[k].file);
+    out.put_string(r.labels[k]);
+  }
+  return out.bytes();
+}
+
+void read_program_state(const std::string& bytes, const std::string& what, StageCursor& c,
+                        ResultsState& r) {
+  ByteReader in(bytes, what);
+  c.stage = in.get<std::uint64_t>();
+  c.started = in.get<std::uint8_t>() != 0;
+  c.first_step = in.get<std::int64_t>();
+  c.start_time = in.get<double>();
+  c.peak_kinetic = in.get<double>();
+  r.history = in.get_string();
+  const auto frames = in.get<std::uint64_t>();
+  for (std::uint64_t k = 0; k < frames; ++k) {
+    const double time = in.get<double>();
+    r.frames.push_back({time, in.get_string()});
+    r.labels.push_back(in.get_string());
+  }
+}
 
 template <int D>
 void write_summary(const fs::path& dir, const Scene& scene, Simulation<D>& sim, double wall,
-                   const std::string& status) {
+                   const std::string& status, long resumed_from) {
   std::ostringstream j;
   j.precision(10);
   j << "{\n  \"scene\": " << json_string(scene.name)
@@ -141,8 +202,9 @@ void write_summary(const fs::path& dir, const Scene& scene, Simulation<D>& sim, 
         sep = ", ";
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(state_hash(sim)));
-  j << "},\n  \"status\": " << json_string(status) << ",\n  \"state_hash\": \"" << hash
-    << "\"\n}\n";
+  j << "}";
+  if (resumed_from >= 0) j << ",\n  \"resumed_from_step\": " << resumed_from;
+  j << ",\n  \"status\": " << json_string(status) << ",\n  \"state_hash\": \"" << hash << "\"\n}\n";
   AtomicFile file(dir / "summary.json");
   file.stream() << j.str();
   file.commit();
@@ -205,87 +267,220 @@ double remaining_steps(const Scene& scene, std::size_t stage, long in_stage, dou
   return total;
 }
 
+// Steps between in-memory copies of the state, the frame a numerical fault falls back to.
+constexpr long kLastGoodEvery = 100;
+
+fs::path checkpoint_path(const fs::path& dir, long step) {
+  char name[64];
+  std::snprintf(name, sizeof name, "checkpoint_%012ld.ckpt", step);
+  return dir / "checkpoints" / name;
+}
+
+// Newest first (the names carry zero-padded steps).
+std::vector<fs::path> checkpoints_in(const fs::path& dir) {
+  std::vector<fs::path> found;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(dir / "checkpoints", error))
+    if (entry.path().extension() == ".ckpt") found.push_back(entry.path());
+  std::sort(found.rbegin(), found.rend());
+  return found;
+}
+
+// The newest checkpoint in dir that reads back whole; a damaged newer one is reported and
+// passed over. A checkpoint of another scene is refused outright.
+template <int D>
+Checkpoint<D> newest_valid_checkpoint(const fs::path& dir, std::uint64_t fingerprint,
+                                      const Scene& scene) {
+  const auto files = checkpoints_in(dir);
+  if (files.empty())
+    throw InputError(dir.string() +
+                     ": no checkpoint to resume from (runs write them with --checkpoint-every N)");
+  std::string problem;
+  for (const auto& file : files) {
+    try {
+      Checkpoint<D> c = read_checkpoint<D>(file);
+      if (c.scene_fingerprint != fingerprint)
+        throw InputError(file.string() + ": written for another scene than " + scene.source +
+                         " (or with other --set values); resume with the scene and options "
+                         "that wrote it");
+      return c;
+    } catch (const InputError& e) {
+      if (std::string(e.what()).find("another scene") != std::string::npos) throw;
+      problem = e.what();
+      if (file != files.back())
+        std::fprintf(stderr, "iksph: %s; trying an older checkpoint\n", e.what());
+    }
+  }
+  throw InputError(problem + "; no valid checkpoint is left in " + dir.string());
+}
+
+template <int D>
+void save_checkpoint(Simulation<D>& sim, std::uint64_t fingerprint, const StageCursor& cursor,
+                     Results<D>& results) {
+  auto scope = sim.timer().measure(Phase::output);
+  fs::create_directories(results.dir() / "checkpoints");
+  results.write_history();
+  write_checkpoint(
+      checkpoint_path(results.dir(), sim.steps()),
+      Checkpoint<D>{sim.snapshot(), fingerprint, program_state(cursor, results.state())});
+  // The newest two stay: the older is the fallback should the newest be damaged.
+  const auto files = checkpoints_in(results.dir());
+  for (std::size_t k = 2; k < files.size(); ++k)
+    fs::remove(files[k]);
+}
+
+template <int D>
+void begin_stage(const Scene& scene, Simulation<D>& sim, StageCursor& cursor, Progress& progress,
+                 bool quiet) {
+  const SceneStage& stage = scene.stages[cursor.stage];
+  for (const auto& part : stage.excavate) {
+    const auto it = std::find_if(scene.excavation.begin(), scene.excavation.end(),
+                                 [&](const SceneExcavation& e) { return e.name == part; });
+    const Index removed = sim.excavate(static_cast<Index>(it - scene.excavation.begin()));
+    if (!quiet) {
+      progress.finish();
+      std::printf("stage %s: excavated part %s (%d particles)\n", stage.name.c_str(), part.c_str(),
+                  removed);
+    }
+  }
+  cursor.started = true;
+  cursor.first_step = sim.steps();
+  cursor.start_time = sim.time();
+  cursor.peak_kinetic = 0;
+}
+
+template <int D>
+bool stage_ended(const SceneStage& stage, const Simulation<D>& sim, StageCursor& cursor) {
+  const long in_stage = sim.steps() - cursor.first_step;
+  if (stage.equilibrium > 0) {
+    // The kinetic energy is an O(N) sum: only an equilibrium stage pays for it each step.
+    const double kinetic = sim.energies().kinetic;
+    cursor.peak_kinetic = std::max(cursor.peak_kinetic, kinetic);
+    return (in_stage >= 10 && kinetic <= stage.equilibrium * cursor.peak_kinetic) ||
+           in_stage >= stage.max_steps;
+  }
+  return stage.duration > 0 ? sim.time() - cursor.start_time >= stage.duration
+                            : in_stage >= stage.steps;
+}
+
+// The whole state of a run in progress, and how it is driven through the schedule.
+template <int D>
+class Run {
+ public:
+  Run(const Scene& scene, const RunOptions& options)
+      : scene_(scene),
+        options_(options),
+        fingerprint_(fnv1a(resolved_scene_toml(scene))),
+        sim_(build_simulation<D>(scene)),
+        progress_(options.quiet) {
+    const fs::path dir = !options.resume.empty() ? fs::path(options.resume)
+                         : options.out.empty()   ? fs::path("results") / scene.name
+                                                 : fs::path(options.out);
+    ResultsState so_far;
+    if (!options.resume.empty()) {
+      Checkpoint<D> c = newest_valid_checkpoint<D>(dir, fingerprint_, scene);
+      read_program_state(c.program_state, "the checkpoint's program state", cursor_, so_far);
+      sim_.restore(std::move(c.state));
+      resumed_from_ = sim_.steps();
+    }
+    if (!options.trace.empty()) sim_.timer().record_trace(true);
+    results_.emplace(scene, dir, std::move(so_far));
+    if (resumed_from_ < 0)
+      results_->frame(sim_, "start");
+    else if (!options.quiet)
+      std::printf("resuming %s at step %ld (stage %zu of %zu)\n", dir.c_str(), sim_.steps(),
+                  cursor_.stage + 1, scene.stages.size());
+    last_good_ = sim_.snapshot();
+  }
+
+  // Returns the status line of the summary.
+  std::string drive() {
+    try {
+      for (; cursor_.stage < scene_.stages.size(); ++cursor_.stage, cursor_.started = false) {
+        const SceneStage& stage = scene_.stages[cursor_.stage];
+        sim_.parameters().damping = stage.damping ? scene_.damping : 0;
+        if (!cursor_.started) begin_stage(scene_, sim_, cursor_, progress_, options_.quiet);
+        const bool stopped = !run_stage(stage);
+        results_->frame(sim_, stage.name);
+        if (stopped) return "stopped after --max-steps " + std::to_string(options_.max_steps);
+      }
+      return "done";
+    } catch (const NumericalFault& fault) {
+      progress_.finish();
+      std::fprintf(stderr, "iksph: numerical fault: %s\n", fault.what());
+      // The state at the fault is not worth showing; the last one that passed every check is.
+      sim_.restore(std::move(last_good_));
+      results_->frame(sim_, "last good");
+      std::fprintf(stderr, "iksph: the last good state (step %ld) is the last frame in %s\n",
+                   sim_.steps(), results_->dir().c_str());
+      return std::string("numerical fault: ") + fault.what();
+    }
+  }
+
+  Simulation<D>& sim() { return sim_; }
+  Results<D>& results() { return *results_; }
+  Progress& progress() { return progress_; }
+  long resumed_from() const { return resumed_from_; }
+
+ private:
+  // Steps the stage to its end; false when --max-steps stopped it first.
+  bool run_stage(const SceneStage& stage) {
+    const auto& out = scene_.output;
+    while (!stage_ended(stage, sim_, cursor_)) {
+      if (options_.max_steps > 0 && sim_.steps() >= options_.max_steps) return false;
+      sim_.step();
+      const long step = sim_.steps();
+      if (step % out.history_every == 0) results_->history_row(sim_, stage.name);
+      if (out.frame_every > 0 && step % out.frame_every == 0) results_->frame(sim_);
+      if (step % kLastGoodEvery == 0) last_good_ = sim_.snapshot();
+      if (options_.checkpoint_every > 0 && step % options_.checkpoint_every == 0)
+        save_checkpoint(sim_, fingerprint_, cursor_, *results_);
+      if (progress_.due()) report_progress(stage);
+    }
+    return true;
+  }
+
+  void report_progress(const SceneStage& stage) {
+    const long in_stage = sim_.steps() - cursor_.first_step;
+    progress_.update({stage.name, static_cast<int>(cursor_.stage + 1),
+                      static_cast<int>(scene_.stages.size()), sim_.steps(), sim_.time(),
+                      failed_count(sim_),
+                      remaining_steps(scene_, cursor_.stage, in_stage,
+                                      sim_.time() - cursor_.start_time, sim_.last_time_step())});
+  }
+
+  const Scene& scene_;
+  const RunOptions& options_;
+  std::uint64_t fingerprint_;
+  Simulation<D> sim_;
+  Progress progress_;
+  std::optional<Results<D>> results_;
+  StageCursor cursor_;
+  typename Simulation<D>::Snapshot last_good_;
+  long resumed_from_ = -1;
+};
+
 template <int D>
 int run_scene(const Scene& scene, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
-  Simulation<D> sim = build_simulation<D>(scene);
-  if (!options.trace.empty()) sim.timer().record_trace(true);
-  const fs::path dir =
-      options.out.empty() ? fs::path("results") / scene.name : fs::path(options.out);
-  Results<D> results(scene, dir);
-  Progress progress(options.quiet);
   const auto start = std::chrono::steady_clock::now();
-  auto wall = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-  std::string status = "done";
-  int exit_code = 0;
-  results.frame(sim, "start");
-  try {
-    for (std::size_t k = 0; k < scene.stages.size() && status == "done"; ++k) {
-      const SceneStage& stage = scene.stages[k];
-      sim.parameters().damping = stage.damping ? scene.damping : 0;
-      for (const auto& part : stage.excavate) {
-        const auto it = std::find_if(scene.excavation.begin(), scene.excavation.end(),
-                                     [&](const SceneExcavation& e) { return e.name == part; });
-        const Index removed = sim.excavate(static_cast<Index>(it - scene.excavation.begin()));
-        if (!options.quiet) {
-          progress.finish();
-          std::printf("stage %s: excavated part %s (%d particles)\n", stage.name.c_str(),
-                      part.c_str(), removed);
-        }
-      }
-      const long first = sim.steps();
-      const double t0 = sim.time();
-      double peak = 0;
-      for (;;) {
-        const long in_stage = sim.steps() - first;
-        // The kinetic energy is an O(N) sum: only an equilibrium stage pays for it each step.
-        bool ended = false;
-        if (stage.equilibrium > 0) {
-          const double kinetic = sim.energies().kinetic;
-          peak = std::max(peak, kinetic);
-          ended = (in_stage >= 10 && kinetic <= stage.equilibrium * peak) ||
-                  in_stage >= stage.max_steps;
-        } else {
-          ended = stage.duration > 0 ? sim.time() - t0 >= stage.duration : in_stage >= stage.steps;
-        }
-        if (ended) break;
-        if (options.max_steps > 0 && sim.steps() >= options.max_steps) {
-          status = "stopped after --max-steps " + std::to_string(options.max_steps);
-          break;
-        }
-        sim.step();
-        if (sim.steps() % scene.output.history_every == 0) results.history_row(sim, stage.name);
-        if (scene.output.frame_every > 0 && sim.steps() % scene.output.frame_every == 0)
-          results.frame(sim);
-        if (progress.due())
-          progress.update(
-              {stage.name, static_cast<int>(k + 1), static_cast<int>(scene.stages.size()),
-               sim.steps(), sim.time(), failed_count(sim),
-               remaining_steps(scene, k, in_stage + 1, sim.time() - t0, sim.last_time_step())});
-      }
-      results.frame(sim, stage.name);
-    }
-  } catch (const NumericalFault& fault) {
-    progress.finish();
-    std::fprintf(stderr, "iksph: numerical fault: %s\n", fault.what());
-    status = std::string("numerical fault: ") + fault.what();
-    exit_code = 3;
-  }
-  progress.finish();
-  results.finish();
-  const double seconds = wall();
-  write_summary(dir, scene, sim, seconds, status);
+  Run<D> run(scene, options);
+  const std::string status = run.drive();
+  auto& sim = run.sim();
+  run.progress().finish();
+  run.results().write_history();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_summary(run.results().dir(), scene, sim, seconds, status, run.resumed_from());
   if (!options.trace.empty()) write_trace(options.trace, sim.timer());
-  if (options.figures) make_figures(dir, options.quiet);
+  if (options.figures) make_figures(run.results().dir(), options.quiet);
   if (!options.quiet) {
     print_phase_table(sim.timer(), seconds);
     std::printf("%ld steps, %.4g s simulated, %.3f ms/step; results in %s (%s)\n", sim.steps(),
-                sim.time(), sim.steps() ? 1e3 * seconds / sim.steps() : 0.0, dir.c_str(),
-                status.c_str());
+                sim.time(), sim.steps() ? 1e3 * seconds / sim.steps() : 0.0,
+                run.results().dir().c_str(), status.c_str());
   }
-  return exit_code;
+  return status.starts_with("numerical fault") ? 3 : 0;
 }
 
 template <int D>

@@ -127,6 +127,12 @@ void ParticleStore<D>::resize_all(Index n) {
 }
 
 template <int D>
+void ParticleStore<D>::resize_for_restore(Index n, Index next_id) {
+  resize_all(n);
+  next_id_ = next_id;
+}
+
+template <int D>
 void ParticleStore<D>::reserve(Index n) {
   for_each_column(false, [n](auto& column) { column.reserve(n); });
 }

@@ -50,6 +50,11 @@ class ParticleStore {
 
   Vec<D> position_of(Index i) const;
 
+  // For checkpoints: the id the next added particle gets, and resizing to n particles (new
+  // ones zero in every field) with the next id set, before the saved arrays are copied in.
+  Index next_id() const { return next_id_; }
+  void resize_for_restore(Index n, Index next_id);
+
  private:
   void resize_all(Index n);
   // Applies op to every array of every enabled field (persistent ones only if asked).

@@ -1,0 +1,142 @@
+#!/usr/bin/env bash
+# Reliability of long runs (issue 8): the same bits on 1, 2 and 4 threads and on a repeated
+# run; a run killed with SIGKILL and resumed ends in the same bits as one never interrupted;
+# damaged checkpoints and checkpoints of another scene are refused; a numerical fault leaves the
+# last good frame and a failed summary; the hard cases stay finite with bounded energy.
+# Usage: test_reliability.sh IKSPH_BINARY SOURCE_DIR
+set -u
+iksph=$(realpath "$1")
+src=$(realpath "$2")
+pit=$src/tests/scenes/pit_small.toml
+check="/usr/bin/python3 $src/tests/support/check_run.py"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+hash_of() { grep -o '"state_hash": "[0-9a-f]*"' "$1/summary.json" 2>/dev/null | cut -d'"' -f4; }
+run() { "$iksph" run "$@" --quiet --no-figures; }
+
+# --- The same bits whatever the thread count, and on a repeated run.
+for t in 1 2 4; do
+  run "$src/cases/crack_plate.toml" --out "$work/crack_t$t" --max-steps 150 --threads $t ||
+    fail "crack plate on $t threads"
+  run "$pit" --out "$work/pit_t$t" --threads $t || fail "reduced pit on $t threads"
+done
+run "$pit" --out "$work/pit_again" --threads 2 || fail "reduced pit repeated"
+for case in crack pit; do
+  reference=$(hash_of "$work/${case}_t1")
+  [ -n "$reference" ] || fail "$case: no state_hash"
+  for other in "$work/${case}_t2" "$work/${case}_t4"; do
+    [ "$(hash_of "$other")" = "$reference" ] || fail "$case: $other differs from 1 thread"
+  done
+done
+[ "$(hash_of "$work/pit_again")" = "$(hash_of "$work/pit_t1")" ] || fail "repeated pit run differs"
+
+# --- Killed mid-way (after the first excavation), resumed: the same final bits and history.
+# The program itself in the background (not through a shell function), so that $! is its pid.
+"$iksph" run "$pit" --out "$work/killed" --threads 2 --checkpoint-every 50 --quiet --no-figures &
+pid=$!
+until [ -e "$work/killed/checkpoints/checkpoint_000000000350.ckpt" ] || ! kill -0 $pid 2>/dev/null; do
+  sleep 0.02
+done
+kill -9 $pid 2>/dev/null
+wait $pid
+rc=$?
+[ $rc -eq 137 ] || fail "the run was not killed mid-way (exit $rc); the test proves nothing"
+[ -e "$work/killed/summary.json" ] && fail "a killed run left a summary"
+cp -r "$work/killed" "$work/killed_copy"
+run "$pit" --resume "$work/killed" --threads 1 || fail "resume exited $?"
+[ "$(hash_of "$work/killed")" = "$(hash_of "$work/pit_t1")" ] ||
+  fail "resumed run ends in $(hash_of "$work/killed"), uninterrupted in $(hash_of "$work/pit_t1")"
+cmp -s "$work/killed/history.csv" "$work/pit_t1/history.csv" ||
+  fail "resumed history differs: $(diff "$work/killed/history.csv" "$work/pit_t1/history.csv" | head -n 6)"
+cmp -s "$work/killed/frames.csv" "$work/pit_t1/frames.csv" ||
+  fail "resumed frames.csv differs: $(diff "$work/killed/frames.csv" "$work/pit_t1/frames.csv")"
+grep -q '"resumed_from_step": ' "$work/killed/summary.json" || fail "summary lacks resumed_from_step"
+
+# --- Damaged checkpoints: refused with a message; an older valid one is used instead.
+expect_refusal() {
+  local what=$1 pattern=$2
+  shift 2
+  out=$("$iksph" run "$@" --quiet --no-figures 2>&1)
+  rc=$?
+  [ $rc -eq 2 ] || fail "$what: exit $rc, expected 2"
+  echo "$out" | grep -q -- "$pattern" || fail "$what: message '$out' lacks '$pattern'"
+}
+newest() { ls "$1"/checkpoints/*.ckpt | tail -n 1; }
+only_newest() { # keeps one checkpoint, the newest
+  ls "$1"/checkpoints/*.ckpt | head -n -1 | xargs -r rm
+}
+cp -r "$work/killed_copy" "$work/corrupt" && only_newest "$work/corrupt"
+f=$(newest "$work/corrupt")
+printf '\xff' | dd of="$f" bs=1 seek=$(($(stat -c %s "$f") / 2)) conv=notrunc status=none
+expect_refusal "corrupted checkpoint" "corrupted (checksum mismatch)" "$pit" --resume "$work/corrupt"
+cp -r "$work/killed_copy" "$work/truncated" && only_newest "$work/truncated"
+f=$(newest "$work/truncated")
+truncate -s $(($(stat -c %s "$f") - 100)) "$f"
+expect_refusal "truncated checkpoint" "truncated" "$pit" --resume "$work/truncated"
+expect_refusal "checkpoint of another scene" "written for another scene" \
+  "$pit" --resume "$work/killed_copy" --set physics.damping=8
+mkdir -p "$work/none"
+expect_refusal "no checkpoint" "no checkpoint to resume from" "$pit" --resume "$work/none"
+cp -r "$work/killed_copy" "$work/fallback"
+f=$(newest "$work/fallback")
+printf 'garbage' | dd of="$f" bs=1 seek=100 conv=notrunc status=none
+out=$("$iksph" run "$pit" --resume "$work/fallback" --quiet --no-figures 2>&1) ||
+  fail "fallback to the older checkpoint exited $?"
+echo "$out" | grep -q "trying an older checkpoint" || fail "no warning about the damaged checkpoint"
+[ "$(hash_of "$work/fallback")" = "$(hash_of "$work/pit_t1")" ] || fail "fallback run differs"
+
+# --- A numerical fault: far too large a fixed step. Exit 3, a diagnosis naming the step and
+# the particle, the last good frame written, a failed summary.
+out=$("$iksph" run "$src/cases/geostatic_column.toml" --out "$work/fault" --quiet --no-figures \
+  --set time_step.fixed=0.01 2>&1)
+rc=$?
+[ $rc -eq 3 ] || fail "numerical fault: exit $rc, expected 3"
+echo "$out" | grep -q "numerical fault: step [0-9]*: particle [0-9]*: position moved" ||
+  fail "fault message: $out"
+tail -n 1 "$work/fault/frames.csv" | grep -q ",last good," || fail "no last good frame"
+grep -q '"status": "numerical fault: ' "$work/fault/summary.json" || fail "fault summary"
+$check "$work/fault" > /dev/null || fail "the last good frame is not finite"
+
+# --- Hard cases: finite, bounded kinetic energy, no particle through a wall.
+walls="--wall 19 20 --wall 40 41"
+hard() {
+  local name=$1
+  shift
+  run "$@" --out "$work/$name" --threads 2 || { fail "$name exited $?"; return; }
+}
+hard ratio100 "$pit" --set walls.stiffness_ratio=100
+hard pairwise "$pit" --set physics.coupling=pairwise
+hard nu049 "$pit" --set materials.soil.poisson_ratio=0.49
+sed '/^\[\[stages\]\]/,$d' "$pit" > "$work/all_at_once.toml"
+cat >> "$work/all_at_once.toml" <<'TOML'
+[[stages]]
+name = "balance"
+steps = 300
+damping = true
+
+[[stages]]
+name = "all parts at once"
+steps = 300
+damping = true
+excavate = ["part1", "part2", "part3", "part4"]
+TOML
+hard all_at_once "$work/all_at_once.toml"
+for name in ratio100 pairwise nu049 all_at_once; do
+  [ -e "$work/$name/summary.json" ] || continue
+  $check "$work/$name" --dx 0.5 --max-rms-speed 1 $walls > /dev/null || fail "$name: $($check "$work/$name" --dx 0.5 --max-rms-speed 1 $walls)"
+done
+# Stiffer walls need a smaller step: the same steps cover less time.
+t10=$(grep -o '"sim_time": [0-9.e+-]*' "$work/pit_t1/summary.json" | cut -d' ' -f2)
+t100=$(grep -o '"sim_time": [0-9.e+-]*' "$work/ratio100/summary.json" | cut -d' ' -f2)
+/usr/bin/python3 -c "import sys; sys.exit(not float('$t100') < 0.5 * float('$t10'))" ||
+  fail "ratio 100 should take a much smaller step ($t100 s against $t10 s)"
+hard collapse "$src/tests/scenes/collapsing_column.toml"
+$check "$work/collapse" --energy-does-not-grow > /dev/null || fail "collapse: $($check "$work/collapse" --energy-does-not-grow)"
+grep -q '"failed_count": 0,' "$work/collapse/summary.json" && fail "the column did not fail"
+hard thrown "$src/tests/scenes/thrown_particle.toml"
+$check "$work/thrown" --energy-does-not-grow --x-beyond 2.5 > /dev/null ||
+  fail "thrown particle: $($check "$work/thrown" --energy-does-not-grow --x-beyond 2.5)"
+
+if [ $failures -eq 0 ]; then echo "reliability: all checks passed"; else exit 1; fi

@@ -47,3 +47,7 @@ set_tests_properties(cli_bad_scenes PROPERTIES LABELS cases)
 add_test(NAME cli_reliability
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_reliability.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_reliability PROPERTIES LABELS cases)
+# The crack plate against the finite-element reference (issue 5), about 15 s.
+add_test(NAME crack_plate_against_fe
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_crack_plate_fe.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
+set_tests_properties(crack_plate_against_fe PROPERTIES LABELS verification)

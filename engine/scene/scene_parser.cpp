@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/boundaries/boundary_layers.hpp"
 #include "engine/scene/toml_reader.hpp"
 
 namespace iksph {
@@ -133,6 +134,68 @@ bool overlap(const SceneBox& a, const SceneBox& b, double tolerance) {
   return true;
 }
 
+// A body's `surround`: the stress-boundary layers, then the fixed ones, laid around its box.
+struct SceneSurround {
+  int stress_layers = 5, fixed_layers = 1;
+  SceneStress stress;
+};
+
+SceneStress read_stress(const TomlReader& r, const TomlReader& st, const Scene& scene,
+                        std::string_view key) {
+  SceneStress stress;
+  stress.geostatic = st.boolean("geostatic", false);
+  stress.pressure = st.number("pressure", 0);
+  if (stress.geostatic == st.has("pressure"))
+    r.fail(key, "give either pressure = P (Pa, compression positive) or geostatic = true");
+  if (stress.geostatic && !scene.geostatic)
+    r.fail(key, "geostatic = true needs the scene's [geostatic] table");
+  return stress;
+}
+
+std::optional<SceneSurround> read_surround(const TomlReader& r, const Scene& scene, Role role) {
+  const TomlReader t = r.table("surround");
+  if (!r.has("surround")) return std::nullopt;
+  if (role != Role::solid && role != Role::wall)
+    r.fail("surround", "lays boundary layers around a solid or wall body only");
+  SceneSurround s;
+  s.stress_layers = static_cast<int>(t.integer("stress_layers", 5));
+  t.require("stress_layers", s.stress_layers >= 1, s.stress_layers, ">= 1 (the source uses 5)");
+  s.fixed_layers = static_cast<int>(t.integer("fixed_layers", 1));
+  t.require("fixed_layers", s.fixed_layers >= 1, s.fixed_layers, ">= 1");
+  s.stress = read_stress(r, t, scene, "surround");
+  t.reject_unknown_keys();
+  return s;
+}
+
+constexpr const char* kSideNames[3][2] = {{"left", "right"}, {"front", "back"}, {"bottom", "top"}};
+
+// The bodies a `surround` stands for, named after the body and the side they lie on.
+template <int D>
+std::vector<SceneBody> surrounding_bodies(const SceneBody& body, const SceneSurround& s,
+                                          double dx) {
+  Box<D> box;
+  for (int d = 0; d < D; ++d)
+    box.lower[d] = body.box.lower[d], box.upper[d] = body.box.upper[d];
+  std::vector<SceneBody> out;
+  for (const auto& layer : layers_around_box<D>(box, dx, s.stress_layers, s.fixed_layers)) {
+    SceneBody b;
+    const bool stress = layer.role == Role::stress_boundary;
+    const int axis_name = D == 2 && layer.axis == 1 ? 2 : layer.axis;
+    b.name = body.name + ": " + (stress ? "stress " : "fixed ") + kSideNames[axis_name][layer.side];
+    b.material = body.material;
+    b.material_index = body.material_index;
+    b.role = layer.role;
+    for (int d = 0; d < D; ++d) {
+      b.box.lower.push_back(layer.box.lower[d]);
+      b.box.upper.push_back(layer.box.upper[d]);
+    }
+    b.velocity.assign(D, 0.0);
+    if (stress) b.stress = s.stress;
+    out.push_back(b);
+  }
+  return out;
+}
+
 SceneBody read_body(const TomlReader& r, const Scene& scene) {
   SceneBody b;
   const int dim = scene.dimension;
@@ -158,15 +221,8 @@ SceneBody read_body(const TomlReader& r, const Scene& scene) {
     if (b.role != Role::stress_boundary)
       r.fail("stress", "is for bodies of role 'stress_boundary'");
     const TomlReader st = r.table("stress");
-    SceneStress stress;
-    stress.geostatic = st.boolean("geostatic", false);
-    stress.pressure = st.number("pressure", 0);
-    if (stress.geostatic == st.has("pressure"))
-      r.fail("stress", "give either pressure = P (Pa, compression positive) or geostatic = true");
-    if (stress.geostatic && !scene.geostatic)
-      r.fail("stress", "geostatic = true needs the scene's [geostatic] table");
+    b.stress = read_stress(r, st, scene, "stress");
     st.reject_unknown_keys();
-    b.stress = stress;
   } else {
     r.table("stress");
     if (b.role == Role::stress_boundary) r.fail_here("a stress_boundary body needs 'stress'");
@@ -183,6 +239,7 @@ SceneBody read_body(const TomlReader& r, const Scene& scene) {
   } else {
     r.table("cantilever_mode");  // a known key, absent here
   }
+  r.table("surround");  // a known key, read by read_surround
   r.reject_unknown_keys();
   return b;
 }
@@ -364,13 +421,30 @@ Scene read_scene(const toml::table& doc, const std::string& source) {
     root.table("geostatic");
   }
   const auto bodies = root.tables("bodies");
-  for (const auto& b : bodies)
-    scene.bodies.push_back(read_body(b, scene));
+  std::vector<std::size_t> table_of;  // the [[bodies]] table each body comes from
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    scene.bodies.push_back(read_body(bodies[k], scene));
+    table_of.push_back(k);
+    const auto surround = read_surround(bodies[k], scene, scene.bodies.back().role);
+    if (!surround) continue;
+    const SceneBody body = scene.bodies.back();
+    for (auto& layer : scene.dimension == 2
+                           ? surrounding_bodies<2>(body, *surround, scene.spacing)
+                           : surrounding_bodies<3>(body, *surround, scene.spacing)) {
+      if (!inside(layer.box, scene.domain))
+        bodies[k].fail("surround",
+                       "the layers ('" + layer.name + "') reach outside the scene's domain");
+      scene.bodies.push_back(std::move(layer));
+      table_of.push_back(k);
+    }
+  }
   if (scene.bodies.empty()) root.fail_here("the scene needs at least one [[bodies]]");
   for (std::size_t a = 0; a < scene.bodies.size(); ++a)
     for (std::size_t b = 0; b < a; ++b)
       if (overlap(scene.bodies[a].box, scene.bodies[b].box, 1e-9 * scene.spacing))
-        bodies[a].fail("box", "overlaps body '" + scene.bodies[b].name + "'");
+        bodies[table_of[a]].fail(
+            table_of[a] == table_of[b] ? "surround" : "box",
+            "'" + scene.bodies[a].name + "' overlaps body '" + scene.bodies[b].name + "'");
 
   const auto parts = root.tables("excavation");
   for (const auto& e : parts)

@@ -106,7 +106,8 @@ struct Scene {
   std::optional<SceneGeostatic> geostatic;
   std::optional<SceneWalls> walls;
   std::vector<SceneExcavation> excavation;
-  std::vector<std::array<std::vector<double>, 2>> cracks;  // 2D segments: from, to
+  // 2D: segments (from, to); 3D: planar convex polygons (their vertices in order).
+  std::vector<std::vector<std::vector<double>>> cracks;
   double search_spacing = 0.5;  // killing particle method, as fractions of dx
   double search_radius = 0.5;
   std::vector<SceneStage> stages;

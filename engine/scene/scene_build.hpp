@@ -148,12 +148,18 @@ Simulation<D> build_simulation(const Scene& scene) {
   assign_parts(store, scene);
   Simulation<D> sim(std::move(store), scene.materials, scene.effects, build_parameters<D>(scene),
                     to_box<D>(scene.domain));
-  if constexpr (D == 2) {
-    std::vector<Crack> cracks;
-    for (const auto& c : scene.cracks)
+  std::vector<CrackOf<D>> cracks;
+  for (const auto& c : scene.cracks) {
+    if constexpr (D == 2) {
       cracks.push_back({Vec<2>(c[0][0], c[0][1]), Vec<2>(c[1][0], c[1][1])});
-    if (!cracks.empty()) sim.set_cracks(std::move(cracks));
+    } else {
+      std::vector<Vec<3>> vertices;
+      for (const auto& v : c)
+        vertices.emplace_back(v[0], v[1], v[2]);
+      cracks.push_back(make_crack_polygon(std::move(vertices)));
+    }
   }
+  if (!cracks.empty()) sim.set_cracks(std::move(cracks));
   return sim;
 }
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "engine/boundaries/boundary_layers.hpp"
+#include "engine/cracks/crack_filter.hpp"
 #include "engine/scene/toml_reader.hpp"
 
 namespace iksph {
@@ -469,13 +470,28 @@ Scene read_scene(const toml::table& doc, const std::string& source) {
   if (stress_bodies && !scene.effects.has(Effect::stress_boundary))
     meta.fail("effects", "stress_boundary bodies need the effect 'stress_boundary'");
   for (const auto& c : root.tables("cracks")) {
-    if (scene.dimension != 2) c.fail_here("cracks are segments: 2D scenes only");
-    std::array<std::vector<double>, 2> segment{c.vector("from", 2), c.vector("to", 2)};
-    if (segment[0] == segment[1]) c.fail("to", "must differ from 'from'");
-    for (const auto& end : segment)
-      if (!inside(SceneBox{end, end}, scene.domain)) c.fail("from", "the crack leaves the domain");
+    if (scene.dimension == 2) {
+      std::vector<std::vector<double>> segment{c.vector("from", 2), c.vector("to", 2)};
+      if (segment[0] == segment[1]) c.fail("to", "must differ from 'from'");
+      for (const auto& end : segment)
+        if (!inside(SceneBox{end, end}, scene.domain))
+          c.fail("from", "the crack leaves the domain");
+      scene.cracks.push_back(segment);
+    } else {
+      const auto polygon = c.points("polygon", 3);
+      std::vector<Vec<3>> vertices;
+      for (const auto& v : polygon) {
+        if (!inside(SceneBox{v, v}, scene.domain)) c.fail("polygon", "the crack leaves the domain");
+        vertices.emplace_back(v[0], v[1], v[2]);
+      }
+      try {
+        (void)make_crack_polygon(vertices);
+      } catch (const InputError& e) {
+        c.fail("polygon", e.what());
+      }
+      scene.cracks.push_back(polygon);
+    }
     c.reject_unknown_keys();
-    scene.cracks.push_back(segment);
   }
   if (!scene.cracks.empty() && !scene.effects.has(Effect::cracks))
     meta.fail("effects", "cracks need the effect 'cracks'");

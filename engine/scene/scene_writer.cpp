@@ -223,8 +223,16 @@ std::string resolved_scene_toml(const Scene& scene) {
   doc.insert("excavation_search",
              toml::table{{"spacing", scene.search_spacing}, {"radius", scene.search_radius}});
   toml::array cracks;
-  for (const auto& c : scene.cracks)
-    cracks.push_back(toml::table{{"from", vec(c[0])}, {"to", vec(c[1])}});
+  for (const auto& c : scene.cracks) {
+    if (scene.dimension == 2) {
+      cracks.push_back(toml::table{{"from", vec(c[0])}, {"to", vec(c[1])}});
+    } else {
+      toml::array polygon;
+      for (const auto& v : c)
+        polygon.push_back(vec(v));
+      cracks.push_back(toml::table{{"polygon", polygon}});
+    }
+  }
   if (!cracks.empty()) doc.insert("cracks", cracks);
   toml::array stages;
   for (const auto& s : scene.stages) {

@@ -51,12 +51,11 @@ std::size_t Simulation<D>::pairs_with(PairFn&& fn) {
   PositionView<D> positions(store_);
   for (int d = 0; d < D; ++d)
     positions.x[d] = store_.real(Field::half_position, d).data();
-  if constexpr (D == 2) {
-    if (!cracks_.empty()) {
-      CrackFilter<std::decay_t<PairFn>> filter{fn, &cracks_, near_crack_.data(), positions.x[0],
-                                               positions.x[1]};
-      return for_each_pair(grid_, positions, kernel_.support(), filter);
-    }
+  if (!cracks_.empty()) {
+    CrackFilter<std::decay_t<PairFn>, D> filter{fn, &cracks_, near_crack_.data()};
+    for (int d = 0; d < D; ++d)
+      filter.x[d] = positions.x[d];
+    return for_each_pair(grid_, positions, kernel_.support(), filter);
   }
   return for_each_pair(grid_, positions, kernel_.support(), fn);
 }
@@ -352,8 +351,7 @@ void Simulation<D>::accumulate_pair_terms() {
 }
 
 template <int D>
-void Simulation<D>::set_cracks(std::vector<Crack> cracks) {
-  if (D != 2 && !cracks.empty()) throw InputError("cracks are segments: 2D scenes only");
+void Simulation<D>::set_cracks(std::vector<CrackOf<D>> cracks) {
   if (!cracks.empty() && !effects_.has(Effect::cracks))
     throw InputError("cracks need the effect 'cracks'");
   cracks_ = std::move(cracks);
@@ -364,14 +362,15 @@ void Simulation<D>::set_cracks(std::vector<Crack> cracks) {
 template <int D>
 void Simulation<D>::mark_near_cracks() {
   near_crack_.assign(store_.size(), 0);
-  if constexpr (D == 2) {
-    const Real reach = kernel_.support();
-    const auto x = store_.real(Field::half_position, 0), y = store_.real(Field::half_position, 1);
-    for_each_particle(store_.size(), [&](Index i) {
-      for (const Crack& c : cracks_)
-        if (distance_to_crack(c, Vec<2>(x[i], y[i])) < reach) near_crack_[i] = 1;
-    });
-  }
+  const Real reach = kernel_.support();
+  const auto x = vector_field(store_, Field::half_position);
+  for_each_particle(store_.size(), [&](Index i) {
+    Vec<D> p;
+    for (int d = 0; d < D; ++d)
+      p[d] = x[d][i];
+    for (const auto& c : cracks_)
+      if (distance_to_crack(c, p) < reach) near_crack_[i] = 1;
+  });
 }
 
 template <int D>

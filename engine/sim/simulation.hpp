@@ -69,9 +69,10 @@ class Simulation {
   // the others do not change. Returns how many left.
   Index excavate(Index part);
 
-  // Cracks (2D, effect `cracks`): no pair interacts across these segments.
-  void set_cracks(std::vector<Crack> cracks);
-  const std::vector<Crack>& cracks() const { return cracks_; }
+  // Cracks (effect `cracks`): no pair interacts across these segments (2D) or planar convex
+  // polygons (3D).
+  void set_cracks(std::vector<CrackOf<D>> cracks);
+  const std::vector<CrackOf<D>>& cracks() const { return cracks_; }
 
   Energies energies() const;
   Vec<D> linear_momentum() const;
@@ -116,7 +117,7 @@ class Simulation {
   Real last_dt_ = 0;
   Real first_dt_ = 0;
   std::size_t pair_evaluations_ = 0;
-  std::vector<Crack> cracks_;
+  std::vector<CrackOf<D>> cracks_;
   std::vector<std::uint8_t> near_crack_;
 };
 

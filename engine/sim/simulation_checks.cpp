@@ -63,9 +63,19 @@ void Simulation<D>::check_overlap() {
   std::vector<Index> partner(store_.size(), -1);
   const auto role = store_.integer(Field::role);
   const Index fixed = static_cast<Index>(Role::fixed);
+  // Failed particles that no longer interact may pass through each other: under `paper` two
+  // failed ones (each moves on at its velocity at failure), under `pairwise` any failed one.
+  const Real* eta =
+      store_.has(Field::failure_mark) ? store_.real(Field::failure_mark).data() : nullptr;
+  const bool pairwise = parameters_.coupling == Coupling::pairwise;
+  auto interact = [&](Index i, Index j) {
+    if (!eta) return true;
+    return pairwise ? eta[i] != 0 && eta[j] != 0 : eta[i] != 0 || eta[j] != 0;
+  };
   PositionView<D> positions(store_);
   for_each_pair(grid_, positions, limit, [&](Index i, Index j, const Vec<D>&, Real r2) {
     if (role[i] == fixed && role[j] == fixed) return;  // never moved: laid apart
+    if (!interact(i, j)) return;
     const Real r = std::sqrt(r2);
     if (r < closest[i]) closest[i] = r, partner[i] = j;
     if (r < closest[j]) closest[j] = r, partner[j] = i;

@@ -63,3 +63,56 @@ TEST_CASE("a crack through a whole body separates its halves", "[cracks]") {
       REQUIRE(s.real(Field::velocity, 1)[i] == 0);
     }
 }
+
+TEST_CASE("a 3D crack, a planar convex polygon, cuts exactly the pairs that cross it", "[cracks]") {
+  // The unit square in the plane z = 0.5.
+  const CrackPolygon c = make_crack_polygon(
+      {Vec<3>(0, 0, 0.5), Vec<3>(1, 0, 0.5), Vec<3>(1, 1, 0.5), Vec<3>(0, 1, 0.5)});
+  CHECK(cuts(c, Vec<3>(0.5, 0.5, 0.4), Vec<3>(0.6, 0.4, 0.6)));         // through the middle
+  CHECK_FALSE(cuts(c, Vec<3>(0.5, 0.5, 0.4), Vec<3>(0.5, 0.6, 0.45)));  // both below
+  CHECK_FALSE(cuts(c, Vec<3>(1.2, 0.5, 0.4), Vec<3>(1.2, 0.5, 0.6)));   // beside the edge
+  CHECK(cuts(c, Vec<3>(1.0, 0.5, 0.4), Vec<3>(1.0, 0.5, 0.6)));         // through an edge
+  CHECK(cuts(c, Vec<3>(1.0, 1.0, 0.4), Vec<3>(1.0, 1.0, 0.6)));         // through a vertex
+  CHECK_FALSE(cuts(c, Vec<3>(0.5, 0.5, 0.5), Vec<3>(0.5, 0.5, 0.6)));   // one in the plane
+  CHECK(distance_to_crack(c, Vec<3>(0.5, 0.5, 0.8)) == Approx(0.3));
+  CHECK(distance_to_crack(c, Vec<3>(1.3, 0.5, 0.9)) == Approx(0.5));
+  CHECK_THROWS_WITH(make_crack_polygon({Vec<3>(0, 0, 0), Vec<3>(1, 0, 0), Vec<3>(2, 0, 0)}),
+                    Catch::Contains("no area"));
+  CHECK_THROWS_WITH(
+      make_crack_polygon({Vec<3>(0, 0, 0), Vec<3>(1, 0, 0), Vec<3>(1, 1, 0.2), Vec<3>(0, 1, 0)}),
+      Catch::Contains("not in one plane"));
+  CHECK_THROWS_WITH(make_crack_polygon({Vec<3>(0, 0, 0), Vec<3>(1, 0, 0), Vec<3>(0.5, 0.2, 0),
+                                        Vec<3>(1, 1, 0), Vec<3>(0, 1, 0)}),
+                    Catch::Contains("not convex"));
+}
+
+TEST_CASE("a 3D crack through a whole body separates its halves", "[cracks]") {
+  // A cube of 6^3 particles cut at x = 0.03 by a square larger than the cube: the left half
+  // moves, the right half must not feel it at all; without the crack it does.
+  auto right_half_speed = [](bool cracked) {
+    const Real dx = 0.01;
+    ParticleStore<3> store;
+    fill_box(store, Box<3>{Vec<3>::Zero(), Vec<3>::Constant(0.06)}, dx,
+             FillSpec<3>{0, Role::solid, test::soft_solid().density});
+    for (Index i = 0; i < store.size(); ++i)
+      if (store.position_of(i)[0] < 0.03) store.real(Field::velocity, 0)[i] = -0.1;
+    PhysicsParameters<3> p;
+    p.dx = dx;
+    Simulation<3> sim(std::move(store), {test::soft_solid()}, {Effect::viscosity, Effect::cracks},
+                      p);
+    if (cracked)
+      sim.set_cracks({make_crack_polygon({Vec<3>(0.03, -0.1, -0.1), Vec<3>(0.03, 0.2, -0.1),
+                                          Vec<3>(0.03, 0.2, 0.2), Vec<3>(0.03, -0.1, 0.2)})});
+    for (int k = 0; k < 20; ++k)
+      sim.step();
+    const auto& s = sim.particles();
+    Real fastest = 0;
+    for (Index i = 0; i < s.size(); ++i)
+      if (s.real(Field::initial_position, 0)[i] > 0.03)
+        for (int d = 0; d < 3; ++d)
+          fastest = std::max(fastest, std::abs(s.real(Field::velocity, d)[i]));
+    return fastest;
+  };
+  REQUIRE(right_half_speed(true) == 0);
+  REQUIRE(right_half_speed(false) > 1e-3);
+}

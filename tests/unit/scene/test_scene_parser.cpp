@@ -138,6 +138,41 @@ TEST_CASE("non-ASCII text is allowed in comments and one-line strings only", "[s
   require_refused(replaced("spacing = 0.1", "spacing = \"\"\"" + micro + "\"\"\""), "non-ASCII");
 }
 
+TEST_CASE("a 3D crack is a planar convex polygon", "[scene][cracks]") {
+  const std::string scene = R"(
+[scene]
+name = "c"
+dimension = 3
+spacing = 0.1
+domain = { lower = [0.0, 0.0, 0.0], upper = [1.0, 1.0, 1.0] }
+effects = ["cracks"]
+[[materials]]
+name = "rock"
+density = 2500.0
+youngs_modulus = 1e10
+poisson_ratio = 0.25
+[[bodies]]
+name = "block"
+material = "rock"
+box = { lower = [0.0, 0.0, 0.0], upper = [1.0, 1.0, 1.0] }
+[[cracks]]
+polygon = [[0.5, 0.2, 0.2], [0.5, 0.8, 0.2], [0.5, 0.8, 0.8], [0.5, 0.2, 0.8]]
+[[stages]]
+name = "one"
+steps = 1
+)";
+  const Scene s = parse_scene_text(scene, "c.toml");
+  REQUIRE(s.cracks.size() == 1);
+  REQUIRE(s.cracks[0].size() == 4);
+  const Scene again = parse_scene_text(resolved_scene_toml(s), "resolved.toml");
+  REQUIRE(again.cracks == s.cracks);
+  std::string bent = scene;
+  bent.replace(bent.find("[0.5, 0.8, 0.8]"), 15, "[0.6, 0.8, 0.8]");
+  REQUIRE_THROWS_WITH(
+      parse_scene_text(bent, "c.toml"),
+      Catch::StartsWith("c.toml:18: cracks[0].polygon") && Catch::Contains("not in one plane"));
+}
+
 TEST_CASE("excavation parts are checked against the domain, the stages and the particles",
           "[scene][excavation]") {
   const std::string part = R"(

@@ -119,3 +119,30 @@ TEST_CASE("a hundredfold stiffness contrast runs 5000 steps with bounded energy"
   CHECK(peak <= 1.05 * initial);
   CHECK(std::isfinite(sim.energies().kinetic));
 }
+
+TEST_CASE("the overlap check counts only particles that still interact", "[physics][fault]") {
+  // Two particles of a block at 0.01 h from each other: a fault while either interacts; not
+  // when both have failed (paper: each moves on at its velocity), nor under pairwise when one
+  // has failed (it neither feels nor is felt).
+  auto step_with = [](Coupling coupling, Real eta_a, Real eta_b) {
+    ParticleStore<2> store = test::square(6, 0.01);
+    store.real(Field::position, 0)[1] = store.real(Field::position, 0)[0] + 1.3e-4;
+    store.real(Field::position, 1)[1] = store.real(Field::position, 1)[0];
+    PhysicsParameters<2> p;
+    p.dx = 0.01;
+    p.coupling = coupling;
+    p.checks.overlap_every = 1;
+    Material m = test::soft_solid();
+    m.cohesion = 1e9;  // nothing fails by itself here
+    m.friction_angle_deg = 30;
+    Simulation<2> sim(std::move(store), {m}, {Effect::failure}, p);
+    auto eta = sim.particles().real(Field::failure_mark);
+    eta[0] = eta_a, eta[1] = eta_b;
+    sim.step();
+  };
+  CHECK_THROWS_WITH(step_with(Coupling::paper, 1, 1), Catch::Contains("overlap"));
+  CHECK_THROWS_WITH(step_with(Coupling::paper, 0, 1), Catch::Contains("overlap"));
+  CHECK_NOTHROW(step_with(Coupling::paper, 0, 0));
+  CHECK_THROWS_WITH(step_with(Coupling::pairwise, 1, 1), Catch::Contains("overlap"));
+  CHECK_NOTHROW(step_with(Coupling::pairwise, 0, 1));
+}

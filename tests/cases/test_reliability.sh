@@ -4,7 +4,10 @@
 # damaged checkpoints and checkpoints of another scene are refused; a numerical fault leaves the
 # last good frame and a failed summary; the hard cases stay finite with bounded energy.
 # Usage: test_reliability.sh IKSPH_BINARY SOURCE_DIR
+# IKSPH_TEST_QUICK=1 (the sanitizer stage of .ci/run) runs 1 and 2 threads only and leaves the
+# hard cases to the release run: under the sanitizers each reduced pit takes a minute.
 set -u
+quick=${IKSPH_TEST_QUICK:-0}
 iksph=$(realpath "$1")
 src=$(realpath "$2")
 pit=$src/tests/scenes/pit_small.toml
@@ -17,7 +20,9 @@ hash_of() { grep -o '"state_hash": "[0-9a-f]*"' "$1/summary.json" 2>/dev/null | 
 run() { "$iksph" run "$@" --quiet --no-figures; }
 
 # --- The same bits whatever the thread count, and on a repeated run.
-for t in 1 2 4; do
+threads="1 2 4"
+[ "$quick" = 1 ] && threads="1 2"
+for t in $threads; do
   run "$src/cases/crack_plate.toml" --out "$work/crack_t$t" --max-steps 150 --threads $t ||
     fail "crack plate on $t threads"
   run "$pit" --out "$work/pit_t$t" --threads $t || fail "reduced pit on $t threads"
@@ -26,7 +31,8 @@ run "$pit" --out "$work/pit_again" --threads 2 || fail "reduced pit repeated"
 for case in crack pit; do
   reference=$(hash_of "$work/${case}_t1")
   [ -n "$reference" ] || fail "$case: no state_hash"
-  for other in "$work/${case}_t2" "$work/${case}_t4"; do
+  for t in $threads; do
+    other="$work/${case}_t$t"
     [ "$(hash_of "$other")" = "$reference" ] || fail "$case: $other differs from 1 thread"
   done
 done
@@ -98,6 +104,11 @@ echo "$out" | grep -q "numerical fault: step [0-9]*: particle [0-9]*: position m
 tail -n 1 "$work/fault/frames.csv" | grep -q ",last good," || fail "no last good frame"
 grep -q '"status": "numerical fault: ' "$work/fault/summary.json" || fail "fault summary"
 $check "$work/fault" > /dev/null || fail "the last good frame is not finite"
+
+if [ "$quick" = 1 ]; then
+  echo "reliability: hard cases left to the release run (IKSPH_TEST_QUICK=1)"
+  if [ $failures -eq 0 ]; then echo "reliability: all checks passed"; exit 0; else exit 1; fi
+fi
 
 # --- Hard cases: finite, bounded kinetic energy, no particle through a wall.
 walls="--wall 19 20 --wall 40 41"

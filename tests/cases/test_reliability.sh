@@ -4,8 +4,9 @@
 # damaged checkpoints and checkpoints of another scene are refused; a numerical fault leaves the
 # last good frame and a failed summary; the hard cases stay finite with bounded energy.
 # Usage: test_reliability.sh IKSPH_BINARY SOURCE_DIR
-# IKSPH_TEST_QUICK=1 (the sanitizer stage of .ci/run) runs 1 and 2 threads only and leaves the
-# hard cases to the release run: under the sanitizers each reduced pit takes a minute.
+# IKSPH_TEST_QUICK=1 (the sanitizer stage of .ci/run) checks threads on the crack plate only
+# (1 and 2), and leaves the reduced pit's thread and repeat checks and the hard cases to the
+# release run: under the sanitizers each reduced pit takes a minute.
 set -u
 quick=${IKSPH_TEST_QUICK:-0}
 iksph=$(realpath "$1")
@@ -22,21 +23,28 @@ run() { "$iksph" run "$@" --quiet --no-figures; }
 # --- The same bits whatever the thread count, and on a repeated run.
 threads="1 2 4"
 [ "$quick" = 1 ] && threads="1 2"
+pit_threads=$threads
+[ "$quick" = 1 ] && pit_threads=1  # the reduced pit's thread check: the release run
 for t in $threads; do
   run "$src/cases/crack_plate.toml" --out "$work/crack_t$t" --max-steps 150 --threads $t ||
     fail "crack plate on $t threads"
+done
+for t in $pit_threads; do
   run "$pit" --out "$work/pit_t$t" --threads $t || fail "reduced pit on $t threads"
 done
-run "$pit" --out "$work/pit_again" --threads 2 || fail "reduced pit repeated"
+[ "$quick" = 1 ] || run "$pit" --out "$work/pit_again" --threads 2 || fail "reduced pit repeated"
 for case in crack pit; do
   reference=$(hash_of "$work/${case}_t1")
   [ -n "$reference" ] || fail "$case: no state_hash"
-  for t in $threads; do
+  list=$threads
+  [ $case = pit ] && list=$pit_threads
+  for t in $list; do
     other="$work/${case}_t$t"
     [ "$(hash_of "$other")" = "$reference" ] || fail "$case: $other differs from 1 thread"
   done
 done
-[ "$(hash_of "$work/pit_again")" = "$(hash_of "$work/pit_t1")" ] || fail "repeated pit run differs"
+[ "$quick" = 1 ] || [ "$(hash_of "$work/pit_again")" = "$(hash_of "$work/pit_t1")" ] ||
+  fail "repeated pit run differs"
 
 # --- Killed mid-way (after the first excavation), resumed: the same final bits and history.
 # The program itself in the background (not through a shell function), so that $! is its pid.

@@ -17,26 +17,13 @@ import math
 import sys
 
 import numpy as np
-import vtk
-from vtk.util.numpy_support import vtk_to_numpy
+
+from frames import last_frame
 
 
 def fail(message):
     print(f"check_run: FAIL: {message}")
     sys.exit(1)
-
-
-def last_frame(run_dir):
-    with open(f"{run_dir}/frames.csv") as f:
-        rows = list(csv.DictReader(f))
-    reader = vtk.vtkXMLUnstructuredGridReader()
-    reader.SetFileName(f"{run_dir}/{rows[-1]['file']}")
-    reader.Update()
-    grid = reader.GetOutput()
-    data = grid.GetPointData()
-    arrays = {data.GetArrayName(k): vtk_to_numpy(data.GetArray(k))
-              for k in range(data.GetNumberOfArrays())}
-    return vtk_to_numpy(grid.GetPoints().GetData()), arrays
 
 
 def main(argv):

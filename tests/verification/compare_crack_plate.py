@@ -22,29 +22,18 @@ order. Tolerances, in units of the confining pressure P = 1 MPa:
   (FE smoothed -0.05 to -0.17 P).
 """
 import csv
+import os
 import sys
 
 import numpy as np
-import vtk
-from vtk.util.numpy_support import vtk_to_numpy
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from frames import last_frame  # noqa: E402
 
 PRESSURE = 1.0e6
 CENTRE = np.array([0.505, 0.5])
 LINES = {"tips": ("s", np.array([1.0, 1.0]) / np.sqrt(2)),
          "normal": ("n", np.array([-1.0, 1.0]) / np.sqrt(2))}
-
-
-def last_frame(run_dir):
-    with open(f"{run_dir}/frames.csv") as f:
-        rows = list(csv.DictReader(f))
-    reader = vtk.vtkXMLUnstructuredGridReader()
-    reader.SetFileName(f"{run_dir}/{rows[-1]['file']}")
-    reader.Update()
-    grid = reader.GetOutput()
-    data = grid.GetPointData()
-    arrays = {data.GetArrayName(k): vtk_to_numpy(data.GetArray(k))
-              for k in range(data.GetNumberOfArrays())}
-    return vtk_to_numpy(grid.GetPoints().GetData())[:, :2], arrays
 
 
 def principal(sxx, syy, sxy):
@@ -77,6 +66,7 @@ def fe_profile(reference_dir, name, key):
 
 def main(run_dir, reference_dir):
     points, arrays = last_frame(run_dir)
+    points = points[:, :2]
     failures = []
     for name, (key, direction) in LINES.items():
         sph = sph_profile(points, arrays, direction)

@@ -142,9 +142,15 @@ damping = true
 excavate = ["part1", "part2", "part3", "part4"]
 TOML
 hard all_at_once "$work/all_at_once.toml"
+# The bound on the kinetic energy, as an rms speed: 0.3 m/s where failed particles stay in the
+# body (`paper`; measured up to 0.18 m/s, all parts at once); 1 m/s under `pairwise`, where failed
+# particles neither feel nor are felt and fall freely through the soil (measured 0.71 m/s).
 for name in ratio100 pairwise nu049 all_at_once; do
   [ -e "$work/$name/summary.json" ] || continue
-  $check "$work/$name" --dx 0.5 --max-rms-speed 1 $walls > /dev/null || fail "$name: $($check "$work/$name" --dx 0.5 --max-rms-speed 1 $walls)"
+  speed=0.3
+  [ $name = pairwise ] && speed=1
+  $check "$work/$name" --dx 0.5 --max-rms-speed $speed $walls > /dev/null ||
+    fail "$name: $($check "$work/$name" --dx 0.5 --max-rms-speed $speed $walls)"
 done
 # Stiffer walls need a smaller step: the same steps cover less time.
 t10=$(grep -o '"sim_time": [0-9.e+-]*' "$work/pit_t1/summary.json" | cut -d' ' -f2)

@@ -551,58 +551,6 @@ Index Simulation<D>::excavate(Index part) {
   return store_.remove_unless(keep);
 }
 
-template <int D>
-Energies Simulation<D>::energies() const {
-  Energies out;
-  const auto m = store_.real(Field::mass);
-  const auto v = vector_field(store_, Field::velocity);
-  const auto x = vector_field(store_, Field::position);
-  const Real* e = store_.has(Field::energy) ? store_.real(Field::energy).data() : nullptr;
-  const bool gravity = effects_.has(Effect::gravity);
-  for (Index i = 0; i < store_.size(); ++i) {
-    Real v2 = 0, height = 0;
-    for (int d = 0; d < D; ++d) {
-      v2 += v[d][i] * v[d][i];
-      height += parameters_.gravity[d] * x[d][i];
-    }
-    out.kinetic += Real(0.5) * m[i] * v2;
-    if (e) out.internal += m[i] * e[i];
-    if (gravity) out.potential -= m[i] * height;
-  }
-  return out;
-}
-
-template <int D>
-Vec<D> Simulation<D>::linear_momentum() const {
-  Vec<D> p = Vec<D>::Zero();
-  const auto m = store_.real(Field::mass);
-  const auto v = vector_field(store_, Field::velocity);
-  for (Index i = 0; i < store_.size(); ++i)
-    for (int d = 0; d < D; ++d)
-      p[d] += m[i] * v[d][i];
-  return p;
-}
-
-template <int D>
-Eigen::Matrix<Real, D == 2 ? 1 : 3, 1> Simulation<D>::angular_momentum() const {
-  Eigen::Matrix<Real, 3, 1> l = Eigen::Matrix<Real, 3, 1>::Zero();
-  const auto m = store_.real(Field::mass);
-  const auto v = vector_field(store_, Field::velocity);
-  const auto x = vector_field(store_, Field::position);
-  for (Index i = 0; i < store_.size(); ++i) {
-    Eigen::Matrix<Real, 3, 1> xi = Eigen::Matrix<Real, 3, 1>::Zero(), vi = xi;
-    for (int d = 0; d < D; ++d) {
-      xi[d] = x[d][i];
-      vi[d] = v[d][i];
-    }
-    l += m[i] * xi.cross(vi);
-  }
-  if constexpr (D == 2)
-    return Eigen::Matrix<Real, 1, 1>(l[2]);
-  else
-    return l;
-}
-
 template class Simulation<2>;
 template class Simulation<3>;
 

@@ -1,5 +1,5 @@
 // What a step is checked for (non-finite values, motion no stable step makes, overlapping
-// particles) and the snapshots a run is continued from.
+// particles), the sums a run reports (energies, momenta) and the snapshots it continues from.
 #include <cmath>
 #include <sstream>
 
@@ -111,6 +111,58 @@ void Simulation<D>::restore(Snapshot s) {
   pair_evaluations_ = s.pair_evaluations;
 }
 
+template <int D>
+Energies Simulation<D>::energies() const {
+  Energies out;
+  const auto m = store_.real(Field::mass);
+  const auto v = vector_field(store_, Field::velocity);
+  const auto x = vector_field(store_, Field::position);
+  const Real* e = store_.has(Field::energy) ? store_.real(Field::energy).data() : nullptr;
+  const bool gravity = effects_.has(Effect::gravity);
+  for (Index i = 0; i < store_.size(); ++i) {
+    Real v2 = 0, height = 0;
+    for (int d = 0; d < D; ++d) {
+      v2 += v[d][i] * v[d][i];
+      height += parameters_.gravity[d] * x[d][i];
+    }
+    out.kinetic += Real(0.5) * m[i] * v2;
+    if (e) out.internal += m[i] * e[i];
+    if (gravity) out.potential -= m[i] * height;
+  }
+  return out;
+}
+
+template <int D>
+Vec<D> Simulation<D>::linear_momentum() const {
+  Vec<D> p = Vec<D>::Zero();
+  const auto m = store_.real(Field::mass);
+  const auto v = vector_field(store_, Field::velocity);
+  for (Index i = 0; i < store_.size(); ++i)
+    for (int d = 0; d < D; ++d)
+      p[d] += m[i] * v[d][i];
+  return p;
+}
+
+template <int D>
+Eigen::Matrix<Real, D == 2 ? 1 : 3, 1> Simulation<D>::angular_momentum() const {
+  Eigen::Matrix<Real, 3, 1> l = Eigen::Matrix<Real, 3, 1>::Zero();
+  const auto m = store_.real(Field::mass);
+  const auto v = vector_field(store_, Field::velocity);
+  const auto x = vector_field(store_, Field::position);
+  for (Index i = 0; i < store_.size(); ++i) {
+    Eigen::Matrix<Real, 3, 1> xi = Eigen::Matrix<Real, 3, 1>::Zero(), vi = xi;
+    for (int d = 0; d < D; ++d) {
+      xi[d] = x[d][i];
+      vi[d] = v[d][i];
+    }
+    l += m[i] * xi.cross(vi);
+  }
+  if constexpr (D == 2)
+    return Eigen::Matrix<Real, 1, 1>(l[2]);
+  else
+    return l;
+}
+
 template void Simulation<2>::check_finite() const;
 template void Simulation<3>::check_finite() const;
 template void Simulation<2>::check_motion(Real) const;
@@ -121,5 +173,11 @@ template Simulation<2>::Snapshot Simulation<2>::snapshot() const;
 template Simulation<3>::Snapshot Simulation<3>::snapshot() const;
 template void Simulation<2>::restore(Snapshot);
 template void Simulation<3>::restore(Snapshot);
+template Energies Simulation<2>::energies() const;
+template Energies Simulation<3>::energies() const;
+template Vec<2> Simulation<2>::linear_momentum() const;
+template Vec<3> Simulation<3>::linear_momentum() const;
+template Eigen::Matrix<Real, 1, 1> Simulation<2>::angular_momentum() const;
+template Eigen::Matrix<Real, 3, 1> Simulation<3>::angular_momentum() const;
 
 }  // namespace iksph

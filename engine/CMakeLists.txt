@@ -5,6 +5,7 @@ add_library(iksph_engine
   sim/simulation_checks.cpp
   scene/toml_reader.cpp
   scene/scene_parser.cpp
+  scene/scene_text.cpp
   scene/scene_writer.cpp
   io/particle_output.cpp
   io/vtu_writer.cpp

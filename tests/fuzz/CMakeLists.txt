@@ -17,6 +17,7 @@ add_executable(fuzz_scene_parser
   fuzz_scene_parser.cpp
   ${root}/engine/scene/toml_reader.cpp
   ${root}/engine/scene/scene_parser.cpp
+  ${root}/engine/scene/scene_text.cpp
   ${root}/engine/scene/scene_writer.cpp
 )
 target_include_directories(fuzz_scene_parser PRIVATE ${root})

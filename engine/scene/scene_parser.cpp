@@ -478,10 +478,10 @@ Scene parse_scene_text(const std::string& text, const std::string& source_name,
                        const std::vector<std::string>& overrides) {
   if (text.find('\0') != std::string::npos)
     throw InputError(source_name + ": not a scene file (binary data)");
-  refuse_stray_non_ascii(text, source_name);
+  const std::string ascii_text = ascii_scene_text(text, source_name);
   toml::table doc;
   try {
-    doc = toml::parse(text, source_name);
+    doc = toml::parse(ascii_text, source_name);
   } catch (const toml::parse_error& e) {
     std::ostringstream msg;
     msg << source_name << ":" << e.source().begin.line << ": not valid TOML: " << e.description();

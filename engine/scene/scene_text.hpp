@@ -1,5 +1,5 @@
-// What a scene's text goes through before it is read as a scene: the ASCII rule (checked on
-// the raw text, before toml++ sees it) and `--set KEY=VALUE` overrides (applied to the parsed
+// What a scene's text goes through before it is read as a scene: the ASCII rule (the raw text
+// made ASCII before toml++ sees it) and `--set KEY=VALUE` overrides (applied to the parsed
 // document, before validation).
 #pragma once
 
@@ -9,9 +9,11 @@
 
 namespace iksph {
 
-// Throws InputError (file:line) for a non-ASCII character outside a comment or a one-line
-// string.
-void refuse_stray_non_ascii(const std::string& text, const std::string& source_name);
+// The scene's text in ASCII, line for line: non-ASCII characters in one-line strings become
+// \u escapes (a literal string is written as the same basic string), in comments '?'. Throws
+// InputError (file:line) for bytes that are not UTF-8 and for a non-ASCII character anywhere
+// else (a unit after a number, a bare key, a multi-line string).
+std::string ascii_scene_text(const std::string& text, const std::string& source_name);
 
 // Throws InputError for an assignment that is not KEY=VALUE or names an array element it
 // cannot replace.

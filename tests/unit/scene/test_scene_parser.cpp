@@ -5,6 +5,7 @@
 #include "engine/core/error.hpp"
 #include "engine/scene/scene_build.hpp"
 #include "engine/scene/scene_parser.hpp"
+#include "engine/scene/scene_text.hpp"
 
 using namespace iksph;
 
@@ -127,8 +128,12 @@ TEST_CASE("non-ASCII text is allowed in comments and one-line strings only", "[s
       replaced("name = \"block\"", "name = \"B" + o_umlaut + "schung\"  # " + micro + "m"),
       "x.toml");
   REQUIRE(named.bodies[0].name == "B" + o_umlaut + "schung");
-  REQUIRE_NOTHROW(
-      parse_scene_text(replaced("name = \"t\"", "name = 'B" + o_umlaut + "'"), "x.toml"));
+  // A literal string keeps its backslashes and quotes as well as its non-ASCII text.
+  const Scene literal =
+      parse_scene_text(replaced("name = \"block\"", "name = 'B" + o_umlaut + "\\\"x'"), "x.toml");
+  REQUIRE(literal.bodies[0].name == "B" + o_umlaut + "\\\"x");
+  // A byte-order mark, as some editors write, is not part of the scene.
+  REQUIRE_NOTHROW(parse_scene_text("\xef\xbb\xbf" + kValid, "x.toml"));
   // Elsewhere (a unit after a number, a bare key) it is refused on its line (line 4: spacing).
   REQUIRE_THROWS_WITH(
       parse_scene_text(replaced("spacing = 0.1", "spacing = 0.1 " + micro + "m"), "x.toml"),
@@ -136,6 +141,18 @@ TEST_CASE("non-ASCII text is allowed in comments and one-line strings only", "[s
   // A quote inside a bare value does not open a string (toml++ reads it as part of the value).
   require_refused(replaced("spacing = 0.1", "spacing = 0.1x\"" + micro + "\""), "non-ASCII");
   require_refused(replaced("spacing = 0.1", "spacing = \"\"\"" + micro + "\"\"\""), "non-ASCII");
+  require_refused(replaced("spacing = 0.1", "spacing = 0.1 # \xff"), "not UTF-8");
+  require_refused(replaced("spacing = 0.1", "spacing = \"\xc3\""), "not UTF-8");
+}
+
+TEST_CASE("what toml++ is handed is ASCII, line for line, whatever the text", "[scene]") {
+  const std::string feff_neighbour = "\xef\xba\xbf";  // U+FEBF: undefined in toml++'s test
+  // A quote after '[' inside a bare value: we take it for a string, toml++ does not.
+  const std::string text = "a = 2x[\"p" + feff_neighbour + "\n# " + feff_neighbour + "\n";
+  const std::string ascii = ascii_scene_text(text, "x.toml");
+  REQUIRE(ascii == "a = 2x[\"p\\uFEBF\n# ?\n");
+  REQUIRE_THROWS_WITH(parse_scene_text(text, "x.toml"),
+                      Catch::StartsWith("x.toml:1: not valid TOML"));
 }
 
 TEST_CASE("a 3D crack is a planar convex polygon", "[scene][cracks]") {

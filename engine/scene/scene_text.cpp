@@ -91,7 +91,7 @@ class AsciiTranscoder {
       case In::comment:
         return copy(1);
       case In::basic:
-        if (c == '\\' && k_ + 1 < text_.size() && text_[k_ + 1] != '\n') return copy(2);
+        if (c == '\\') return escape();
         if (c == '"') in_ = In::code;
         return copy(1);
       case In::literal:
@@ -106,7 +106,7 @@ class AsciiTranscoder {
         ++k_;
         return;
       case In::multiline_basic:
-        if (c == '\\' && k_ + 1 < text_.size()) return copy(2);
+        if (c == '\\') return escape();
         if (at(text_, k_, "\"\"\"")) in_ = In::code;
         return copy(in_ == In::code ? 3 : 1);
       case In::multiline_literal:
@@ -136,6 +136,16 @@ class AsciiTranscoder {
       return;
     }
     copy(1);
+  }
+
+  // A backslash and the character it escapes, copied as they are. A non-ASCII character cannot
+  // be escaped in TOML; copying it would hand toml++ non-ASCII, and spelling it as \u would
+  // turn the invalid escape into a backslash.
+  void escape() {
+    if (k_ + 1 == text_.size() || text_[k_ + 1] == '\n') return copy(1);
+    if (static_cast<unsigned char>(text_[k_ + 1]) >= 0x80)
+      refuse("a backslash before a non-ASCII character (not a TOML escape)");
+    copy(2);
   }
 
   void non_ascii() {

@@ -143,6 +143,8 @@ TEST_CASE("non-ASCII text is allowed in comments and one-line strings only", "[s
   require_refused(replaced("spacing = 0.1", "spacing = \"\"\"" + micro + "\"\"\""), "non-ASCII");
   require_refused(replaced("spacing = 0.1", "spacing = 0.1 # \xff"), "not UTF-8");
   require_refused(replaced("spacing = 0.1", "spacing = \"\xc3\""), "not UTF-8");
+  require_refused(replaced("name = \"block\"", "name = \"\\" + o_umlaut + "\""),
+                  "not a TOML escape");
 }
 
 TEST_CASE("what toml++ is handed is ASCII, line for line, whatever the text", "[scene]") {

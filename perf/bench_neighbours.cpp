@@ -175,12 +175,13 @@ void BM_pairs_atomic(benchmark::State& state) {
   const std::size_t pairs = fx.pair_count();
   omp_set_num_threads(static_cast<int>(state.range(0)));
   auto fn = fx.template functor<DensityAndForceAtomic<D>>();
+  auto acc = as_accumulating(fn);
   const PositionView<D> pos(fx.store);
   for (auto _ : state) {
     // Every base cell at once, no colours: concurrent writes need atomics.
 #pragma omp parallel for schedule(dynamic, 8)
     for (Index cell = 0; cell < fx.grid.cell_count(); ++cell) {
-      detail::pairs_of_base(fx.grid, pos, fx.grid.cell_coords(cell), kRadius * kRadius, fn);
+      detail::pairs_of_base(fx.grid, pos, fx.grid.cell_coords(cell), kRadius * kRadius, acc);
     }
   }
   report_pairs<D>(state, pairs);
@@ -192,10 +193,11 @@ void BM_pairs_serial(benchmark::State& state) {
   auto& fx = fixture<D>();
   const std::size_t pairs = fx.pair_count();
   auto fn = fx.template functor<DensityAndForce<D>>();
+  auto acc = as_accumulating(fn);
   const PositionView<D> pos(fx.store);
   for (auto _ : state) {
     for (Index cell = 0; cell < fx.grid.cell_count(); ++cell) {
-      detail::pairs_of_base(fx.grid, pos, fx.grid.cell_coords(cell), kRadius * kRadius, fn);
+      detail::pairs_of_base(fx.grid, pos, fx.grid.cell_coords(cell), kRadius * kRadius, acc);
     }
   }
   report_pairs<D>(state, pairs);

@@ -14,6 +14,7 @@ add_executable(iksph_unit_tests
   unit/physics/test_conservation.cpp
   unit/physics/test_time_convergence.cpp
   unit/physics/test_hard_cases.cpp
+  unit/physics/test_stress_rate.cpp
   unit/scene/test_scene_parser.cpp
   unit/failure/test_failure_criterion.cpp
   unit/failure/test_coupling.cpp

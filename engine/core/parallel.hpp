@@ -1,6 +1,9 @@
 // Per-particle loops, threaded here so that physics code holds no OpenMP.
 #pragma once
 
+#include <cstddef>
+#include <span>
+
 #include "engine/core/types.hpp"
 
 namespace iksph {
@@ -24,14 +27,16 @@ Real max_over_particles(Index n, Fn&& value, Real start) {
   return result;
 }
 
-// True if any particle satisfies the predicate.
-template <class Fn>
-bool any_particle(Index n, Fn&& predicate) {
-  bool found = false;
-#pragma omp parallel for schedule(static) reduction(|| : found)
-  for (Index i = 0; i < n; ++i)
-    found = found || predicate(i);
-  return found;
+// Whether every value is finite, in one vectorised pass: x - x is 0 for a finite x and NaN for
+// an infinite or NaN one, and a NaN stays NaN through the sum.
+inline bool all_finite(std::span<const Real> values) {
+  Real sum = 0;
+  const std::size_t n = values.size();
+  const Real* x = values.data();
+#pragma omp parallel for simd schedule(static) reduction(+ : sum)
+  for (std::size_t i = 0; i < n; ++i)
+    sum += x[i] - x[i];
+  return sum == 0;
 }
 
 }  // namespace iksph

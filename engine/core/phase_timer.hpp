@@ -8,10 +8,23 @@
 
 namespace iksph {
 
-enum class Phase : int { sort, cells, pairs, update, failure, boundaries, output, count };
+// time_step: the global step from the CFL and force criteria; checks: the fault checks
+// (finite values, motion, overlap).
+enum class Phase : int {
+  sort,
+  cells,
+  pairs,
+  update,
+  failure,
+  boundaries,
+  time_step,
+  checks,
+  output,
+  count
+};
 inline constexpr int kPhaseCount = static_cast<int>(Phase::count);
 inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames{
-    "sort", "cells", "pairs", "update", "failure", "boundaries", "output"};
+    "sort", "cells", "pairs", "update", "failure", "boundaries", "time_step", "checks", "output"};
 
 struct TraceEvent {
   Phase phase;

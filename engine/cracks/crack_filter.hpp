@@ -11,12 +11,14 @@
 #include <limits>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "engine/core/error.hpp"
 #include "engine/core/types.hpp"
+#include "engine/neighbours/pair_functor.hpp"
 
 namespace iksph {
 
@@ -112,7 +114,11 @@ struct CrackFilter {
   const std::uint8_t* near;        // per particle: within the support of some crack
   std::array<const Real*, D> x{};  // positions the pair loop uses
 
-  void operator()(Index i, Index j, const Vec<D>& xij, Real r2) {
+  using Own = typename std::decay_t<decltype(as_accumulating(std::declval<PairFn&>()))>::Own;
+  Own own(Index i) { return as_accumulating(inner).own(i); }
+  void flush(Own& o, Index i) { as_accumulating(inner).flush(o, i); }
+
+  void operator()(Own& o, Index i, Index j, const Vec<D>& xij, Real r2) {
     if (near[i] && near[j]) {
       Vec<D> pi, pj;
       for (int d = 0; d < D; ++d)
@@ -120,7 +126,7 @@ struct CrackFilter {
       for (const auto& c : *cracks)
         if (cuts(c, pi, pj)) return;
     }
-    inner(i, j, xij, r2);
+    as_accumulating(inner)(o, i, j, xij, r2);
   }
 };
 

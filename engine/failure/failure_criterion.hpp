@@ -37,15 +37,28 @@ inline Vec<3> principal_stresses_plane(const Mat3& sigma) {
   return s;
 }
 
-inline FailureMode failure_mode(const Mat3& sigma, const Material& m, bool plane = false) {
+// A material's strength as the criterion uses it, worked out once (not a sine and a cosine
+// per particle per step).
+struct Strength {
+  Real tensile, cohesion_cos_phi, sin_phi;
+  explicit Strength(const Material& m)
+      : tensile(m.tensile_strength),
+        cohesion_cos_phi(m.cohesion * std::cos(m.friction_angle_deg * std::numbers::pi / 180)),
+        sin_phi(std::sin(m.friction_angle_deg * std::numbers::pi / 180)) {}
+};
+
+inline FailureMode failure_mode(const Mat3& sigma, const Strength& strength, bool plane = false) {
   const Vec<3> s = plane ? principal_stresses_plane(sigma) : principal_stresses(sigma);
-  if (s[0] >= m.tensile_strength) return FailureMode::tension;
+  if (s[0] >= strength.tensile) return FailureMode::tension;
   const Real major = -s[2], minor = -s[0];  // compression positive
-  const Real phi = m.friction_angle_deg * std::numbers::pi / 180;
   const Real radius = (major - minor) / 2;
   const Real centre = (major + minor) / 2;
-  if (radius >= m.cohesion * std::cos(phi) + centre * std::sin(phi)) return FailureMode::shear;
+  if (radius >= strength.cohesion_cos_phi + centre * strength.sin_phi) return FailureMode::shear;
   return FailureMode::intact;
+}
+
+inline FailureMode failure_mode(const Mat3& sigma, const Material& m, bool plane = false) {
+  return failure_mode(sigma, Strength(m), plane);
 }
 
 }  // namespace iksph

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 
 #include "engine/core/error.hpp"
@@ -98,6 +99,12 @@ void CellGrid<D>::sort(ParticleStore<D>& store, const PositionView<D>& keys) {
   for (Index c = 0; c < cell_count_; ++c)
     cell_start_[c + 1] += cell_start_[c];
   new_to_old_.resize(n);
+  // Between two steps few particles change cells, often none: then the order is already
+  // sorted and the counting sort (stable) would be the identity, so the fields are not moved.
+  if (std::is_sorted(cell_of_.begin(), cell_of_.end())) {
+    std::iota(new_to_old_.begin(), new_to_old_.end(), Index(0));
+    return;
+  }
   cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (Index i = 0; i < n; ++i)
     new_to_old_[cursor_[cell_of_[i]]++] = i;

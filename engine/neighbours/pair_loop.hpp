@@ -2,7 +2,9 @@
 // calls a functor fn(i, j, x_ij, r2) for the pairs closer than the support radius, where
 // x_ij = x_i - x_j and r2 = |x_ij|^2 (coincident particles included, r2 == 0).
 //
-// for_each_pair visits every unordered pair once and lets fn write both particles. Threads
+// for_each_pair visits every unordered pair once and lets fn write both particles; for each
+// particle i it runs over all of i's partners in one go, so fn may keep i's share in an
+// accumulator (pair_functor.hpp). Threads
 // share a colour at a time (C08, see colouring.hpp), so no two threads ever write the same
 // particle and no atomics are needed. The order in which a particle receives its pair
 // contributions is fixed by colour, base cell and position in the cells, never by the thread
@@ -12,50 +14,67 @@
 // Both return the number of times they called fn.
 #pragma once
 
+#include <algorithm>
+#include <array>
+
 #include "engine/neighbours/cell_grid.hpp"
 #include "engine/neighbours/colouring.hpp"
+#include "engine/neighbours/pair_functor.hpp"
 #include "engine/particles/views.hpp"
 
 namespace iksph {
 
 namespace detail {
 
-template <int D, class PairFn>
-inline std::size_t pairs_within_cell(const CellGrid<D>& grid, const PositionView<D>& pos,
-                                     Index cell, Real r2max, PairFn& fn) {
-  std::size_t calls = 0;
-  const Index end = grid.end(cell);
-  for (Index i = grid.begin(cell); i < end; ++i) {
-    const Vec<D> xi = pos[i];
-    for (Index j = i + 1; j < end; ++j) {
-      const Vec<D> xij = xi - pos[j];
-      const Real r2 = xij.squaredNorm();
-      if (r2 < r2max) {
-        fn(i, j, xij, r2);
-        ++calls;
+// The C08 cell pairs of a base, grouped by their first cell s: the second cells t (s & t == 0,
+// t >= s), with t and t + 1 (neighbours along x, hence adjacent in memory after the sort)
+// merged into one range of particles.
+template <int D>
+struct BaseStencil {
+  struct Group {
+    int first_corner;
+    bool with_next_along_x;
+  };
+  struct Source {
+    int corner;
+    int group_count;
+    std::array<Group, 4> groups;
+  };
+  static constexpr auto sources = [] {
+    std::array<Source, C08<D>::corner_count> out{};
+    int n = 0;
+    for (int s = 0; s < C08<D>::corner_count; ++s) {
+      Source src{s, 0, {}};
+      for (int t = s; t < C08<D>::corner_count; ++t) {
+        if ((s & t) != 0) continue;
+        const bool next_too = (t % 2 == 0) && t + 1 < C08<D>::corner_count && ((s & (t + 1)) == 0);
+        src.groups[src.group_count++] = Group{t, next_too};
+        if (next_too) ++t;
       }
+      if (src.group_count > 0) out[n++] = src;
     }
-  }
-  return calls;
-}
+    return out;
+  }();
+};
 
+struct ParticleRange {
+  Index begin, end;
+};
+
+// The partners of i among [j_begin, j_end). Two ways to do without the branch measured slower
+// on the pit (perf/RESULTS.md): picking the partners first, and running the pair body over
+// the whole range in vector lanes.
 template <int D, class PairFn>
-inline std::size_t pairs_between_cells(const CellGrid<D>& grid, const PositionView<D>& pos, Index a,
-                                       Index b, Real r2max, PairFn& fn) {
+inline std::size_t pairs_in_range(const PositionView<D>& pos, Index i, const Vec<D>& xi,
+                                  Index j_begin, Index j_end, Real r2max, typename PairFn::Own& own,
+                                  PairFn& fn) {
   std::size_t calls = 0;
-  const Index a_end = grid.end(a);
-  const Index b_begin = grid.begin(b);
-  const Index b_end = grid.end(b);
-  if (b_begin == b_end) return 0;
-  for (Index i = grid.begin(a); i < a_end; ++i) {
-    const Vec<D> xi = pos[i];
-    for (Index j = b_begin; j < b_end; ++j) {
-      const Vec<D> xij = xi - pos[j];
-      const Real r2 = xij.squaredNorm();
-      if (r2 < r2max) {
-        fn(i, j, xij, r2);
-        ++calls;
-      }
+  for (Index j = j_begin; j < j_end; ++j) {
+    const Vec<D> xij = xi - pos[j];
+    const Real r2 = xij.squaredNorm();
+    if (r2 < r2max) {
+      fn(own, i, j, xij, r2);
+      ++calls;
     }
   }
   return calls;
@@ -66,16 +85,34 @@ inline std::size_t pairs_of_base(const CellGrid<D>& grid, const PositionView<D>&
                                  const IVec<D>& base, Real r2max, PairFn& fn) {
   std::size_t calls = 0;
   const IVec<D>& dims = grid.dims();
-  for (const auto& [s, t] : C08<D>::cell_pairs) {
-    const IVec<D> ca = base + C08<D>::corner(s);
-    const IVec<D> cb = base + C08<D>::corner(t);
-    if ((ca.array() >= dims.array()).any() || (cb.array() >= dims.array()).any()) continue;
+  const auto inside = [&](const IVec<D>& c) { return (c.array() < dims.array()).all(); };
+  for (const auto& source : BaseStencil<D>::sources) {
+    const IVec<D> ca = base + C08<D>::corner(source.corner);
+    if (!inside(ca)) continue;
     const Index a = grid.linear(ca);
     if (grid.begin(a) == grid.end(a)) continue;
-    if (s == t)
-      calls += pairs_within_cell(grid, pos, a, r2max, fn);
-    else
-      calls += pairs_between_cells(grid, pos, a, grid.linear(cb), r2max, fn);
+    std::array<ParticleRange, 4> ranges;
+    int range_count = 0;
+    for (int g = 0; g < source.group_count; ++g) {
+      const auto& group = source.groups[g];
+      const IVec<D> cb = base + C08<D>::corner(group.first_corner);
+      if (!inside(cb)) continue;
+      const Index b = grid.linear(cb);
+      const bool next = group.with_next_along_x && cb[0] + 1 < dims[0];
+      const ParticleRange r{grid.begin(b), grid.end(next ? b + 1 : b)};
+      if (r.begin < r.end) ranges[range_count++] = r;
+    }
+    // Only the first group can start at cell a itself (t == s == 0): its pairs start after i.
+    const bool first_is_own = source.groups[0].first_corner == source.corner;
+    for (Index i = grid.begin(a); i < grid.end(a); ++i) {
+      const Vec<D> xi = pos[i];
+      auto own = fn.own(i);
+      for (int k = 0; k < range_count; ++k) {
+        const Index j_begin = (k == 0 && first_is_own) ? i + 1 : ranges[k].begin;
+        calls += pairs_in_range(pos, i, xi, j_begin, ranges[k].end, r2max, own, fn);
+      }
+      fn.flush(own, i);
+    }
   }
   return calls;
 }
@@ -87,6 +124,7 @@ std::size_t for_each_pair(const CellGrid<D>& grid, const PositionView<D>& pos, R
                           PairFn&& fn) {
   const Real r2max = radius * radius;
   const IVec<D> dims = grid.dims();
+  decltype(auto) acc = as_accumulating(fn);
   std::size_t calls = 0;
 #pragma omp parallel reduction(+ : calls)
   for (int colour = 0; colour < C08<D>::colour_count; ++colour) {
@@ -96,7 +134,7 @@ std::size_t for_each_pair(const CellGrid<D>& grid, const PositionView<D>& pos, R
     // particles share cache lines; dynamic(8) ran slower on 2 threads than on 1 (perf/RESULTS.md).
 #pragma omp for schedule(static)
     for (Index k = 0; k < bases; ++k)
-      calls += detail::pairs_of_base(grid, pos, C08<D>::base(dims, colour, k), r2max, fn);
+      calls += detail::pairs_of_base(grid, pos, C08<D>::base(dims, colour, k), r2max, acc);
   }
   return calls;
 }

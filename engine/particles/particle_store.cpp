@@ -17,6 +17,18 @@ void gather(std::vector<T>& data, std::span<const Index> new_to_old, std::vector
   data.swap(scratch);
 }
 
+// The same for a permutation that moves only the positions in `moved`: all of them are read
+// before any is written.
+template <class T>
+void gather_moved(std::vector<T>& data, std::span<const Index> new_to_old,
+                  std::span<const Index> moved, std::vector<T>& scratch) {
+  scratch.resize(moved.size());
+  for (std::size_t m = 0; m < moved.size(); ++m)
+    scratch[m] = data[new_to_old[moved[m]]];
+  for (std::size_t m = 0; m < moved.size(); ++m)
+    data[moved[m]] = scratch[m];
+}
+
 template <class T>
 void compact(std::vector<T>& data, std::span<const std::uint8_t> keep) {
   std::size_t out = 0;
@@ -149,12 +161,23 @@ template <int D>
 void ParticleStore<D>::permute(std::span<const Index> new_to_old) {
   if (static_cast<Index>(new_to_old.size()) != size_)
     throw InternalError("permute: permutation length differs from the particle count");
+  // After a step's motion only a few particles change cells: then only they are moved.
+  moved_.clear();
+  for (Index k = 0; k < size_; ++k)
+    if (new_to_old[k] != k) moved_.push_back(k);
+  const bool few = moved_.size() * 4 < static_cast<std::size_t>(size_);
   for_each_column(true, [&](auto& column) {
     using T = typename std::decay_t<decltype(column)>::value_type;
-    if constexpr (std::is_same_v<T, Index>)
-      gather(column, new_to_old, scratch_int_);
+    auto& scratch = [&]() -> std::vector<T>& {
+      if constexpr (std::is_same_v<T, Index>)
+        return scratch_int_;
+      else
+        return scratch_real_;
+    }();
+    if (few)
+      gather_moved(column, new_to_old, moved_, scratch);
     else
-      gather(column, new_to_old, scratch_real_);
+      gather(column, new_to_old, scratch);
   });
 }
 

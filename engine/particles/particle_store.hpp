@@ -71,6 +71,7 @@ class ParticleStore {
   std::array<std::vector<Index>, kFieldCount> int_;
   std::vector<Real> scratch_real_;
   std::vector<Index> scratch_int_;
+  std::vector<Index> moved_;  // positions a permutation moves (permute)
 };
 
 extern template class ParticleStore<2>;

@@ -38,17 +38,44 @@ struct Material {
   bool needs_energy() const { return eos == EquationOfState::mie_gruneisen; }
 
   // Pressure (compression positive) from density and specific internal energy.
-  Real pressure(Real rho, Real energy) const {
-    const Real mu = rho / density - 1;
-    if (eos == EquationOfState::linear) return bulk_modulus() * mu;
-    const Real k0 = density * gruneisen_c0 * gruneisen_c0;
-    Real hugoniot = k0 * mu;
-    if (mu > 0) {
-      const Real denominator = 1 - (gruneisen_s - 1) * mu;
-      hugoniot = k0 * mu * (1 + mu) / (denominator * denominator);
-    }
-    return (1 - gruneisen_gamma * mu / 2) * hugoniot + gruneisen_gamma * rho * energy;
-  }
+  Real pressure(Real rho, Real energy) const;
 };
+
+// A material with its derived constants worked out once, for the per-particle loops of a step
+// (each would otherwise cost divisions, a square root and trigonometry per particle).
+class MaterialModel {
+ public:
+  explicit MaterialModel(const Material& m)
+      : m_(m),
+        bulk_(m.bulk_modulus()),
+        shear_(m.shear_modulus()),
+        wave_speed_(m.wave_speed()),
+        inverse_density_(1 / m.density) {}
+
+  Real bulk_modulus() const { return bulk_; }
+  Real shear_modulus() const { return shear_; }
+  Real wave_speed() const { return wave_speed_; }
+  const Material& material() const { return m_; }
+
+  Real pressure(Real rho, Real energy) const {
+    // rho - rho0 is exact near rho0 (and zero at it: a body at rest density has no pressure).
+    const Real mu = (rho - m_.density) * inverse_density_;
+    if (m_.eos == EquationOfState::linear) return bulk_ * mu;
+    Real hugoniot = bulk_ * mu;
+    if (mu > 0) {
+      const Real denominator = 1 - (m_.gruneisen_s - 1) * mu;
+      hugoniot = bulk_ * mu * (1 + mu) / (denominator * denominator);
+    }
+    return (1 - m_.gruneisen_gamma * mu / 2) * hugoniot + m_.gruneisen_gamma * rho * energy;
+  }
+
+ private:
+  Material m_;
+  Real bulk_, shear_, wave_speed_, inverse_density_;
+};
+
+inline Real Material::pressure(Real rho, Real energy) const {
+  return MaterialModel(*this).pressure(rho, energy);
+}
 
 }  // namespace iksph

@@ -8,7 +8,9 @@
 // Every optional term is a template flag, so an effect that is off costs no instruction.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "engine/core/tensor.hpp"
 #include "engine/kernels/cubic_spline.hpp"
@@ -32,6 +34,7 @@ struct RatePairData {
   std::array<const Real* __restrict, D> v{};
   const Real* __restrict rho = nullptr;
   const Real* __restrict mass = nullptr;
+  const Real* __restrict volume = nullptr;  // m / rho at mid-step, per particle
   std::array<const Real* __restrict, NS> specific_stress{};
   const Real* __restrict sound_speed = nullptr;
   std::array<const Real* __restrict, NS> artificial_stress{};
@@ -55,21 +58,103 @@ struct RatePair {
   RatePairData<D> d;
   CubicSpline<D> kernel;
 
-  Mat<D> pair_tensor(Index i, Index j, const Vec<D>& xij, const Vec<D>& vij, Real r2,
+  // Particle i's inputs, read once for all its pairs, and its sums, kept out of memory until
+  // flush.
+  struct Own {
+    Real v[D];
+    Real specific_stress[NS], artificial_stress[NS];
+    Real rho, mass, volume, sound_speed, eta;
+    Real drho = 0, denergy = 0;
+    Real acceleration[D] = {};
+    Real velocity_gradient[D * D] = {};
+  };
+
+  Own own(Index i) const {
+    Own o;
+    for (int k = 0; k < D; ++k)
+      o.v[k] = d.v[k][i];
+    for (int k = 0; k < NS; ++k)
+      o.specific_stress[k] = d.specific_stress[k][i];
+    for (int k = 0; k < NS; ++k)
+      o.artificial_stress[k] = Terms::artificial_stress ? d.artificial_stress[k][i] : 0;
+    o.rho = d.rho[i];
+    o.mass = d.mass[i];
+    o.volume = d.volume[i];
+    o.sound_speed = Terms::viscosity ? d.sound_speed[i] : 0;
+    o.eta = Terms::coupling == Coupling::none ? 1 : d.eta[i];
+    return o;
+  }
+
+  void flush(const Own& o, Index i) const {
+    d.drho[i] += o.drho;
+    for (int k = 0; k < D; ++k)
+      d.acceleration[k][i] += o.acceleration[k];
+    if constexpr (Terms::energy) d.denergy[i] += o.denergy;
+    for (int k = 0; k < D * D; ++k)
+      d.velocity_gradient[k][i] += o.velocity_gradient[k];
+  }
+
+  void operator()(Own& o, Index i, Index j, const Vec<D>& xij, Real r2) const {
+    if (r2 == 0) return;  // coincident particles: no direction, no gradient
+    const Real r = std::sqrt(r2);
+    const Vec<D> g = xij * kernel.gradient_factor(r);
+    // The velocity gradient takes the plain g (corrected per particle afterwards); the
+    // conservative sums take the corrected, still antisymmetric, g~ when the effect is on.
+    Vec<D> gi = corrected(i, j, g), gj = gi;  // G_ij and -G_ji
+    Vec<D> li = g, lj = g;
+    if constexpr (Terms::coupling == Coupling::paper) {
+      gi *= o.eta, li *= o.eta;
+      gj *= d.eta[j], lj *= d.eta[j];
+    } else if constexpr (Terms::coupling == Coupling::pairwise) {
+      const Real eta = o.eta * d.eta[j];
+      gi *= eta, li *= eta;
+      gj = gi, lj = li;
+    }
+    Vec<D> vij;
+    for (int k = 0; k < D; ++k)
+      vij[k] = o.v[k] - d.v[k][j];
+    const Real mj = d.mass[j];
+
+    o.drho += mj * vij.dot(gi);
+    d.drho[j] += o.mass * vij.dot(gj);
+
+    const Mat<D> a = pair_tensor(o, j, xij, vij, r2, r);
+    const Vec<D> agi = a * gi, agj = a * gj;
+    for (int k = 0; k < D; ++k) {
+      o.acceleration[k] += mj * agi[k];
+      d.acceleration[k][j] -= o.mass * agj[k];
+    }
+    if constexpr (Terms::energy) {
+      o.denergy -= Real(0.5) * mj * vij.dot(agi);
+      d.denergy[j] -= Real(0.5) * o.mass * vij.dot(agj);
+    }
+    const Real volume_j = d.volume[j];
+    for (int p = 0; p < D; ++p)
+      for (int q = 0; q < D; ++q) {
+        o.velocity_gradient[p * D + q] -= volume_j * vij[p] * li[q];
+        d.velocity_gradient[p * D + q][j] -= o.volume * vij[p] * lj[q];
+      }
+  }
+
+  Mat<D> pair_tensor(const Own& o, Index j, const Vec<D>& xij, const Vec<D>& vij, Real r2,
                      Real r) const {
     Mat<D> a;
     for (int p = 0; p < D; ++p)
       for (int q = p; q < D; ++q) {
         const int k = sym_index<D>(p, q);
-        a(p, q) = a(q, p) = d.specific_stress[k][i] + d.specific_stress[k][j];
+        a(p, q) = a(q, p) = o.specific_stress[k] + d.specific_stress[k][j];
       }
     if constexpr (Terms::viscosity) {
       const Real vx = vij.dot(xij);
-      if (vx < 0) {
-        const Real mu = d.h * vx / (r2 + Real(0.01) * d.h * d.h);
-        const Real c = Real(0.5) * (d.sound_speed[i] + d.sound_speed[j]);
-        const Real rho = Real(0.5) * (d.rho[i] + d.rho[j]);
-        a.diagonal().array() -= (-d.alpha * c * mu + d.beta * mu * mu) / rho;
+      if (vx < 0) {  // only approaching pairs are damped
+        // mu = h vx / (r2 + 0.01 h^2) and the division by the mean density share one
+        // reciprocal: divisions are much of a pair's cost.
+        const Real spread = r2 + Real(0.01) * d.h * d.h;
+        const Real rho = Real(0.5) * (o.rho + d.rho[j]);
+        const Real inverse = 1 / (spread * rho);
+        const Real mu = d.h * vx * rho * inverse;
+        const Real c = Real(0.5) * (o.sound_speed + d.sound_speed[j]);
+        a.diagonal().array() -= (-d.alpha * c * mu + d.beta * mu * mu) * (spread * inverse);
       }
     }
     if constexpr (Terms::artificial_stress) {
@@ -80,7 +165,7 @@ struct RatePair {
       for (int p = 0; p < D; ++p)
         for (int q = p; q < D; ++q) {
           const int k = sym_index<D>(p, q);
-          const Real rk = fn * (d.artificial_stress[k][i] + d.artificial_stress[k][j]);
+          const Real rk = fn * (o.artificial_stress[k] + d.artificial_stress[k][j]);
           a(p, q) += rk;
           if (p != q) a(q, p) += rk;
         }
@@ -101,47 +186,6 @@ struct RatePair {
       (void)i, (void)j;
       return g;
     }
-  }
-
-  void operator()(Index i, Index j, const Vec<D>& xij, Real r2) const {
-    if (r2 == 0) return;  // coincident particles: no direction, no gradient
-    const Real r = std::sqrt(r2);
-    const Vec<D> g = xij * kernel.gradient_factor(r);
-    // The velocity gradient takes the plain g (corrected per particle afterwards); the
-    // conservative sums take the corrected, still antisymmetric, g~ when the effect is on.
-    Vec<D> gi = corrected(i, j, g), gj = gi;  // G_ij and -G_ji
-    Vec<D> li = g, lj = g;
-    if constexpr (Terms::coupling == Coupling::paper) {
-      gi *= d.eta[i], li *= d.eta[i];
-      gj *= d.eta[j], lj *= d.eta[j];
-    } else if constexpr (Terms::coupling == Coupling::pairwise) {
-      gi *= d.eta[i] * d.eta[j], li *= d.eta[i] * d.eta[j];
-      gj = gi, lj = li;
-    }
-    Vec<D> vij;
-    for (int k = 0; k < D; ++k)
-      vij[k] = d.v[k][i] - d.v[k][j];
-    const Real mi = d.mass[i], mj = d.mass[j];
-
-    d.drho[i] += mj * vij.dot(gi);
-    d.drho[j] += mi * vij.dot(gj);
-
-    const Mat<D> a = pair_tensor(i, j, xij, vij, r2, r);
-    const Vec<D> agi = a * gi, agj = a * gj;
-    for (int k = 0; k < D; ++k) {
-      d.acceleration[k][i] += mj * agi[k];
-      d.acceleration[k][j] -= mi * agj[k];
-    }
-    if constexpr (Terms::energy) {
-      d.denergy[i] -= Real(0.5) * mj * vij.dot(agi);
-      d.denergy[j] -= Real(0.5) * mi * vij.dot(agj);
-    }
-    const Real vi = mj / d.rho[j], vj = mi / d.rho[i];
-    for (int p = 0; p < D; ++p)
-      for (int q = 0; q < D; ++q) {
-        d.velocity_gradient[p * D + q][i] -= vi * vij[p] * li[q];
-        d.velocity_gradient[p * D + q][j] -= vj * vij[p] * lj[q];
-      }
   }
 };
 

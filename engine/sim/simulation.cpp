@@ -12,6 +12,7 @@
 #include "engine/physics/artificial_stress.hpp"
 #include "engine/physics/gradient_correction.hpp"
 #include "engine/physics/rate_pair.hpp"
+#include "engine/physics/stress_rate.hpp"
 
 namespace iksph {
 
@@ -71,6 +72,10 @@ Simulation<D>::Simulation(ParticleStore<D> particles, std::vector<Material> mate
       domain_(domain),
       kernel_(parameters.h()) {
   if (materials_.empty()) throw InputError("a simulation needs at least one material");
+  for (const auto& m : materials_) {
+    models_.emplace_back(m);
+    strengths_.emplace_back(m);
+  }
   if (!(parameters_.dx > 0)) throw InputError("the particle spacing dx must be positive");
   bool energy_needed = false;
   for (const auto& m : materials_)
@@ -125,14 +130,9 @@ HeldAxes Simulation<D>::held_axes() const {
 }
 
 template <int D>
-const Material& Simulation<D>::material_of(Index i) const {
-  return materials_[store_.integer(Field::material)[i]];
-}
-
-template <int D>
 Real Simulation<D>::pressure(Index i) const {
   const Real e = store_.has(Field::energy) ? store_.real(Field::energy)[i] : 0;
-  return material_of(i).pressure(store_.real(Field::density)[i], e);
+  return models_[store_.integer(Field::material)[i]].pressure(store_.real(Field::density)[i], e);
 }
 
 template <int D>
@@ -148,26 +148,40 @@ Real Simulation<D>::allowed_time_step() const {
     a[d] = store_.real(Field::acceleration, d).data();
   }
   // Inverse time scales, maximised: max over i of (c + |v|) / (C h) and sqrt(|a| / h) / C_f.
-  const Real inverse = max_over_particles(
-      store_.size(),
+  // Both are increasing in c + |v| and |a|^2, so those are maximised and transformed once.
+  const auto n = store_.size();
+  const Real fastest_signal = max_over_particles(
+      n,
       [&](Index i) {
         if (held(i) == HeldAxes::all) return Real(0);
-        Real v2 = 0, a2 = 0;
+        Real v2 = 0;
         for (int d = 0; d < D; ++d)
-          v2 += v[d][i] * v[d][i], a2 += a[d][i] * a[d][i];
-        const Real signal =
-            (materials_[material_index[i]].wave_speed() + std::sqrt(v2)) / (ts.cfl * h);
-        const Real force = std::sqrt(std::sqrt(a2) / h) / ts.force;
-        return std::max(signal, force);
+          v2 += v[d][i] * v[d][i];
+        return models_[material_index[i]].wave_speed() + std::sqrt(v2);
       },
       Real(0));
+  const Real largest_a2 = max_over_particles(
+      n,
+      [&](Index i) {
+        if (held(i) == HeldAxes::all) return Real(0);
+        Real a2 = 0;
+        for (int d = 0; d < D; ++d)
+          a2 += a[d][i] * a[d][i];
+        return a2;
+      },
+      Real(0));
+  const Real inverse =
+      std::max(fastest_signal / (ts.cfl * h), std::sqrt(std::sqrt(largest_a2) / h) / ts.force);
   if (inverse == 0) return std::numeric_limits<Real>::infinity();
   return 1 / inverse;
 }
 
 template <int D>
 void Simulation<D>::step() {
-  const Real dt = allowed_time_step();
+  const Real dt = [&] {
+    auto scope = timer_.measure(Phase::time_step);
+    return allowed_time_step();
+  }();
   if (!std::isfinite(dt)) throw InputError("no particle can move: nothing to integrate");
   if (first_dt_ == 0) first_dt_ = dt;
   if (dt < parameters_.time_step.collapse_fraction * first_dt_) {
@@ -183,6 +197,7 @@ void Simulation<D>::step() {
   ++steps_;
   if (effects_.has(Effect::stress_boundary)) reset_stress_boundaries();
   if (effects_.has(Effect::failure)) mark_failures();
+  auto scope = timer_.measure(Phase::checks);
   check_finite();
   check_motion(dt);
   const auto& checks = parameters_.checks;
@@ -209,23 +224,23 @@ void Simulation<D>::evaluate_rates(Real dt) {
 // and again after it, in the new order.
 template <int D>
 void Simulation<D>::sort_by_predicted_positions(Real dt) {
-  const HeldAxes held = held_axes();
   auto predicted = vector_field(store_, Field::half_position);
-  std::array<const Real*, D> x, v;
-  for (int d = 0; d < D; ++d) {
-    x[d] = store_.real(Field::position, d).data();
-    v[d] = store_.real(Field::velocity, d).data();
-  }
-  for_each_particle(store_.size(), [&](Index i) {
-    const Index mask = held(i);
-    for (int d = 0; d < D; ++d)
-      predicted[d][i] = x[d][i] + ((mask >> d) & 1 ? 0 : Real(0.5) * dt * v[d][i]);
-  });
   PositionView<D> keys(store_);
   for (int d = 0; d < D; ++d)
     keys.x[d] = predicted[d];
   {
     auto scope = timer_.measure(Phase::cells);
+    const HeldAxes held = held_axes();
+    std::array<const Real*, D> x, v;
+    for (int d = 0; d < D; ++d) {
+      x[d] = store_.real(Field::position, d).data();
+      v[d] = store_.real(Field::velocity, d).data();
+    }
+    for_each_particle(store_.size(), [&](Index i) {
+      const Index mask = held(i);
+      for (int d = 0; d < D; ++d)
+        predicted[d][i] = x[d][i] + ((mask >> d) & 1 ? 0 : Real(0.5) * dt * v[d][i]);
+    });
     grid_.fit(keys, store_.integer(Field::id), kernel_.support(), domain_);
   }
   auto scope = timer_.measure(Phase::sort);
@@ -268,6 +283,8 @@ void Simulation<D>::predict_mid_step(Real dt) {
     for (int k = 0; k < NS; ++k)
       art[k] = store_.real(Field::artificial_stress, k).data();
   const Real eps = parameters_.artificial_stress_epsilon;
+  const auto mass = store_.real(Field::mass);
+  volume_.resize(store_.size());
 
   for_each_particle(store_.size(), [&](Index i) {
     const Index mask = held(i);
@@ -278,7 +295,8 @@ void Simulation<D>::predict_mid_step(Real dt) {
     }
     const Real r = rho[i] + half * drho[i];
     rhoh[i] = r;
-    const Material& m = materials_[material_index[i]];
+    volume_[i] = mass[i] / r;
+    const MaterialModel& m = models_[material_index[i]];
     sound[i] = m.wave_speed();
     Real t[ND];
     for (int k = 0; k < ND; ++k)
@@ -309,6 +327,7 @@ void Simulation<D>::accumulate_pair_terms() {
   }
   data.rho = store_.real(Field::half_density).data();
   data.mass = store_.real(Field::mass).data();
+  data.volume = volume_.data();
   for (int k = 0; k < NS; ++k)
     data.specific_stress[k] = store_.real(Field::specific_stress, k).data();
   data.sound_speed = store_.real(Field::sound_speed).data();
@@ -430,18 +449,11 @@ void Simulation<D>::finish_rates(Real dt) {
       for (int q = 0; q < D; ++q)
         l(p, q) = grad[p * D + q][i];
     if (correct_gradient) l = corrected_gradient<D>(l, moment, i);
-    const Mat3 l3 = embed<D>(l);
-    const Mat3 strain_rate = Real(0.5) * (l3 + l3.transpose());
-    const Mat3 spin = Real(0.5) * (l3 - l3.transpose());
     Real t[ND];
     for (int k = 0; k < ND; ++k)
       t[k] = tau[k][i] + half * dtau[k][i];
-    const Mat3 tau_mid = deviatoric_matrix<D>(t);
-    const Real shear = materials_[material_index[i]].shear_modulus();
-    const Mat3 rate = 2 * shear * (strain_rate - strain_rate.trace() / 3 * Mat3::Identity()) +
-                      tau_mid * spin.transpose() + spin * tau_mid;
     Real out[ND];
-    store_deviatoric<D>(rate, out);
+    jaumann_stress_rate<D>(l, t, models_[material_index[i]].shear_modulus(), out);
     for (int k = 0; k < ND; ++k)
       dtau[k][i] = own * out[k];
   });
@@ -530,9 +542,8 @@ void Simulation<D>::mark_failures() {
     for (int k = 0; k < ND; ++k)
       t[k] = tau[k][i];
     Mat3 sigma = deviatoric_matrix<D>(t);
-    const Material& material = materials_[material_index[i]];
-    sigma.diagonal().array() -= material.pressure(rho[i], energy ? energy[i] : 0);
-    const FailureMode m = failure_mode(sigma, material, D == 2);
+    sigma.diagonal().array() -= models_[material_index[i]].pressure(rho[i], energy ? energy[i] : 0);
+    const FailureMode m = failure_mode(sigma, strengths_[material_index[i]], D == 2);
     if (m == FailureMode::intact) return;
     eta[i] = 0;
     mode[i] = static_cast<Index>(m);

@@ -9,6 +9,7 @@
 #include "engine/core/box.hpp"
 #include "engine/core/phase_timer.hpp"
 #include "engine/cracks/crack_filter.hpp"
+#include "engine/failure/failure_criterion.hpp"
 #include "engine/kernels/cubic_spline.hpp"
 #include "engine/neighbours/cell_grid.hpp"
 #include "engine/physics/effects.hpp"
@@ -84,7 +85,6 @@ class Simulation {
   Real pressure(Index i) const;
 
  private:
-  const Material& material_of(Index i) const;
   HeldAxes held_axes() const;
   void enable_fields();
   void evaluate_rates(Real dt);
@@ -106,6 +106,9 @@ class Simulation {
 
   ParticleStore<D> store_;
   std::vector<Material> materials_;
+  std::vector<MaterialModel> models_;  // materials_ with derived constants, for the hot loops
+  std::vector<Strength> strengths_;
+  std::vector<Real> volume_;  // m / rho at mid-step, for the pair loop (after the sort)
   EffectSet effects_;
   PhysicsParameters<D> parameters_;
   std::optional<Box<D>> domain_;

@@ -18,7 +18,7 @@ void Simulation<D>::check_finite() const {
     if (info(f).type != FieldType::real || !info(f).persistent) continue;
     for (int k = 0; k < component_count(f, D); ++k) {
       const auto c = store_.real(f, k);
-      if (!any_particle(store_.size(), [&](Index i) { return !std::isfinite(c[i]); })) continue;
+      if (all_finite(c)) continue;
       for (Index i = 0; i < store_.size(); ++i)
         if (!std::isfinite(c[i])) {
           std::ostringstream msg;

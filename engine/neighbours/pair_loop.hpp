@@ -4,11 +4,10 @@
 //
 // for_each_pair visits every unordered pair once and lets fn write both particles; for each
 // particle i it runs over all of i's partners in one go, so fn may keep i's share in an
-// accumulator (pair_functor.hpp). Threads
-// share a colour at a time (C08, see colouring.hpp), so no two threads ever write the same
-// particle and no atomics are needed. The order in which a particle receives its pair
-// contributions is fixed by colour, base cell and position in the cells, never by the thread
-// schedule: results are bit-identical for any thread count.
+// accumulator (pair_functor.hpp). Threads share a colour at a time (C08, see colouring.hpp),
+// so no two threads ever write the same particle and no atomics are needed. The order in
+// which a particle receives its pair contributions is fixed by colour, base cell and position
+// in the cells, never by the thread schedule: results are bit-identical for any thread count.
 //
 // for_each_neighbour visits every ordered pair (i, j), i != j, and fn writes particle i only.
 // Both return the number of times they called fn.
@@ -26,9 +25,9 @@ namespace iksph {
 
 namespace detail {
 
-// The C08 cell pairs of a base, grouped by their first cell s: the second cells t (s & t == 0,
-// t >= s), with t and t + 1 (neighbours along x, hence adjacent in memory after the sort)
-// merged into one range of particles.
+// The C08 cell pairs of a base (C08::cell_pairs), grouped by their first cell s, with second
+// cells t and t + 1 (neighbours along x, hence adjacent in memory after the sort) merged into
+// one range of particles.
 template <int D>
 struct BaseStencil {
   struct Group {
@@ -38,20 +37,19 @@ struct BaseStencil {
   struct Source {
     int corner;
     int group_count;
-    std::array<Group, 4> groups;
+    std::array<Group, C08<D>::corner_count / 2> groups;
   };
   static constexpr auto sources = [] {
     std::array<Source, C08<D>::corner_count> out{};
     int n = 0;
-    for (int s = 0; s < C08<D>::corner_count; ++s) {
-      Source src{s, 0, {}};
-      for (int t = s; t < C08<D>::corner_count; ++t) {
-        if ((s & t) != 0) continue;
-        const bool next_too = (t % 2 == 0) && t + 1 < C08<D>::corner_count && ((s & (t + 1)) == 0);
-        src.groups[src.group_count++] = Group{t, next_too};
-        if (next_too) ++t;
-      }
-      if (src.group_count > 0) out[n++] = src;
+    for (const auto& [s, t] : C08<D>::cell_pairs) {  // ordered by s, then t
+      if (n == 0 || out[n - 1].corner != s) out[n++] = Source{s, 0, {}};
+      Source& src = out[n - 1];
+      Group* last = src.group_count > 0 ? &src.groups[src.group_count - 1] : nullptr;
+      if (last && t % 2 == 1 && last->first_corner == t - 1)
+        last->with_next_along_x = true;
+      else
+        src.groups[src.group_count++] = Group{t, false};
     }
     return out;
   }();
@@ -87,6 +85,7 @@ inline std::size_t pairs_of_base(const CellGrid<D>& grid, const PositionView<D>&
   const IVec<D>& dims = grid.dims();
   const auto inside = [&](const IVec<D>& c) { return (c.array() < dims.array()).all(); };
   for (const auto& source : BaseStencil<D>::sources) {
+    if (source.group_count == 0) break;  // the sources in use come first
     const IVec<D> ca = base + C08<D>::corner(source.corner);
     if (!inside(ca)) continue;
     const Index a = grid.linear(ca);

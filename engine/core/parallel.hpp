@@ -27,6 +27,16 @@ Real max_over_particles(Index n, Fn&& value, Real start) {
   return result;
 }
 
+// How many particles satisfy the predicate (which may also write particle i's own data).
+template <class Fn>
+Index count_particles(Index n, Fn&& predicate) {
+  Index count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : count)
+  for (Index i = 0; i < n; ++i)
+    count += predicate(i) ? 1 : 0;
+  return count;
+}
+
 // Whether every value is finite, in one vectorised pass: x - x is 0 for a finite x and NaN for
 // an infinite or NaN one, and a NaN stays NaN through the sum.
 inline bool all_finite(std::span<const Real> values) {

@@ -49,6 +49,24 @@ class CubicSpline {
     return 0;
   }
 
+  // gradient_factor(r) from r2 > 0, with r: 1/r is taken as r / r2, so that the square root
+  // and the division run side by side rather than one after the other (a pair's cost is much
+  // of this chain's latency).
+  struct Distance {
+    Real r, gradient_factor;
+  };
+  Distance from_squared(Real r2) const {
+    const Real r = std::sqrt(r2);
+    const Real inverse_r2 = 1 / r2;
+    const Real q = r * inv_h_;
+    if (q < 1) return {r, norm_ * inv_h_ * inv_h_ * (-2 + Real(1.5) * q)};
+    if (q < 2) {
+      const Real t = 2 - q;
+      return {r, -norm_ * inv_h_ * Real(0.5) * t * t * (r * inverse_r2)};
+    }
+    return {r, 0};
+  }
+
   static Real normalisation(Real h) {
     if constexpr (D == 1) return 1 / h;
     if constexpr (D == 2) return 15 / (7 * std::numbers::pi * h * h);

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
 #include "engine/core/error.hpp"
+#include "engine/core/parallel.hpp"
 
 namespace iksph {
 
@@ -14,17 +16,21 @@ namespace {
 template <int D>
 Box<D> bounding_box(const PositionView<D>& positions, std::span<const Index> ids) {
   Box<D> box;
+  const Index n = positions.size;
   for (int d = 0; d < D; ++d) {
     const Real* x = positions.x[d];
-    for (Index i = 0; i < positions.size; ++i) {
-      if (!std::isfinite(x[i])) {
-        std::ostringstream msg;
-        msg << "particle " << ids[i] << ": position component " << d << " is " << x[i];
-        throw NumericalFault(msg.str());
-      }
-      box.lower[d] = std::min(box.lower[d], x[i]);
-      box.upper[d] = std::max(box.upper[d], x[i]);
-    }
+    if (!all_finite(std::span<const Real>(x, n)))
+      for (Index i = 0; i < n; ++i)
+        if (!std::isfinite(x[i])) {
+          std::ostringstream msg;
+          msg << "particle " << ids[i] << ": position component " << d << " is " << x[i];
+          throw NumericalFault(msg.str());
+        }
+    const Real lowest = -std::numeric_limits<Real>::infinity();
+    box.lower[d] = -max_over_particles(
+        n, [x](Index i) { return -x[i]; }, lowest);
+    box.upper[d] = max_over_particles(
+        n, [x](Index i) { return x[i]; }, lowest);
   }
   return box;
 }
@@ -83,16 +89,13 @@ void CellGrid<D>::sort(ParticleStore<D>& store, const PositionView<D>& keys) {
   if (keys.size != n)
     throw InternalError("cell sort: key positions differ in number from the store");
   cell_of_.resize(n);
-  clamped_count_ = 0;
-  for (Index i = 0; i < n; ++i) {
+  clamped_count_ = count_particles(n, [&](Index i) {
     const Vec<D> x = keys[i];
     const IVec<D> c = coords_of(x);
-    const Vec<D> cell_lower = origin_ + c.template cast<Real>() * cell_size_;
-    const bool outside =
-        ((x - cell_lower).array() < 0).any() || ((x - cell_lower).array() > cell_size_).any();
-    clamped_count_ += outside ? 1 : 0;
     cell_of_[i] = linear(c);
-  }
+    const Vec<D> cell_lower = origin_ + c.template cast<Real>() * cell_size_;
+    return ((x - cell_lower).array() < 0).any() || ((x - cell_lower).array() > cell_size_).any();
+  });
   cell_start_.assign(cell_count_ + 1, 0);
   for (Index i = 0; i < n; ++i)
     ++cell_start_[cell_of_[i] + 1];

@@ -96,8 +96,8 @@ struct RatePair {
 
   void operator()(Own& o, Index i, Index j, const Vec<D>& xij, Real r2) const {
     if (r2 == 0) return;  // coincident particles: no direction, no gradient
-    const Real r = std::sqrt(r2);
-    const Vec<D> g = xij * kernel.gradient_factor(r);
+    const auto [r, factor] = kernel.from_squared(r2);
+    const Vec<D> g = xij * factor;
     // The velocity gradient takes the plain g (corrected per particle afterwards); the
     // conservative sums take the corrected, still antisymmetric, g~ when the effect is on.
     Vec<D> gi = corrected(i, j, g), gj = gi;  // G_ij and -G_ji

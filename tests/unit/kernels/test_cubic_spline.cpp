@@ -40,7 +40,12 @@ TEST_CASE("cubic spline derivative matches finite differences", "[kernels]") {
     // Central difference of a C2 piecewise cubic: error ~ step^2 W''' ~ 1e-10.
     CHECK(w.derivative(r) == Approx(fd).epsilon(1e-7).margin(1e-9));
     CHECK(w.gradient_factor(r) == Approx(w.derivative(r) / r).epsilon(1e-14));
+    // The pair loop's form from r^2 (1/r as r / r^2): the same to a few rounding errors.
+    const auto [distance, factor] = w.from_squared(r * r);
+    CHECK(distance == Approx(r).epsilon(1e-15));
+    CHECK(factor == Approx(w.gradient_factor(r)).epsilon(1e-14));
   }
+  CHECK(w.from_squared(1.0).gradient_factor == 0);
   CHECK(w.value(1.0) == 0);
   CHECK(w.derivative(1.0) == 0);
 }

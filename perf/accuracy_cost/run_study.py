@@ -1,0 +1,218 @@
+#!/usr/bin/python3
+"""What accuracy costs in time: the verification cases with exact answers, and the crack plate
+against its finite-element reference, run with one accuracy setting changed at a time.
+
+usage: run_study.py IKSPH_BINARY OUT_DIR [--quick]
+
+For each run: the error against the reference and the wall time of `iksph run` on one thread.
+Writes OUT_DIR/accuracy_cost.csv and OUT_DIR/accuracy_cost.png (error against time, log-log,
+each case's Pareto front joined), and prints the observed convergence orders. --quick runs
+the coarsest levels only (a smoke test of the script itself).
+
+Cases and their errors (each is relative, so the cases share one axis):
+- geostatic: cases/geostatic_column.toml. RMS of sigma_yy - (-rho g depth) over the particles
+  more than 3h from every boundary, over rho g H. Reference: the exact geostatic state.
+- wave: cases/elastic_bar.toml, a laterally confined bar hitting a fixed wall at 0.1 m/s. The
+  compression front's position at t = 0.025 s (where the bar's velocity has fallen half way)
+  against c_P t, c_P = sqrt((K + 4G/3) / rho). Reference: the exact front.
+- crack_plate: cases/crack_plate.toml. The largest |SPH - FE| of sigma_1 and sigma_2 over P
+  more than 0.15 m from both tips, on the lines through the tips and along the normal.
+  Reference: CalculiX (cases/reference/crack_plate). Spacing is not varied: the profile reader
+  and the smoothed reference are for dx = 0.01.
+Settings varied, one at a time from each scene's own: spacing (three levels), h/dx (1.2,
+1.5, 2.0), the CFL number (0.1, 0.2, 0.3). Float against double is not studied: the engine
+computes in double only (Real = double).
+"""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
+sys.path.insert(0, os.path.join(ROOT, "tests", "verification"))
+from frames import last_frame  # noqa: E402
+
+G = 9.81
+
+
+def run(binary, scene, overrides, out):
+    command = [binary, "run", os.path.join(ROOT, "cases", scene), "--out", out, "--quiet",
+               "--no-figures", "--threads", "1"]
+    for o in overrides:
+        command += ["--set", o]
+    start = time.perf_counter()
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+    wall = time.perf_counter() - start
+    with open(os.path.join(out, "summary.json")) as f:
+        summary = json.load(f)
+    return wall, summary
+
+
+def geostatic_error(out, spacing, ratio):
+    points, arrays = last_frame(out)
+    h = ratio * spacing
+    x, y = points[:, 0], points[:, 1]
+    inside = ((arrays["role"] == 0) & (x > 3 * h) & (x < 0.6 - 3 * h) & (y > 3 * h) &
+              (y < 1.0 - 3 * h))
+    reference = -1000.0 * G * (1.0 - y[inside])
+    error = arrays["stress"][inside, 1] - reference
+    return math.sqrt(np.mean(error ** 2)) / (1000.0 * G * 1.0)
+
+
+def wave_error(out, spacing, ratio):
+    points, arrays = last_frame(out)
+    e, nu, rho, t = 1.0e6, 0.3, 1000.0, 0.025
+    k, g = e / (3 * (1 - 2 * nu)), e / (2 * (1 + nu))
+    front = math.sqrt((k + 4 * g / 3) / rho) * t
+    bar = (arrays["role"] == 0) & (points[:, 0] > 0)
+    x, vx = points[bar, 0], arrays["velocity"][bar, 0]
+    bins = np.round(x / spacing).astype(int)
+    centres = np.array([x[bins == b].mean() for b in np.unique(bins)])
+    speeds = np.array([vx[bins == b].mean() for b in np.unique(bins)])
+    # The first lattice column, from the wall, still moving faster than half the impact speed.
+    k_front = np.argmax(speeds < -0.05)
+    a, b = k_front - 1, k_front
+    x_half = centres[a] + (centres[b] - centres[a]) * (-0.05 - speeds[a]) / (speeds[b] - speeds[a])
+    return abs(x_half - front) / front
+
+
+def crack_plate_error(out, spacing, ratio):
+    import compare_crack_plate as cp
+    points, arrays = last_frame(out)
+    worst = 0.0
+    for name, (key, direction) in cp.LINES.items():
+        sph = cp.sph_profile(points[:, :2], arrays, direction)
+        fe = cp.fe_profile(os.path.join(ROOT, "cases", "reference", "crack_plate"), name, key)
+        far = np.abs(sph[:, 0]) >= 0.15
+        for c in (1, 2):
+            error = np.abs(sph[far, c] - np.interp(sph[far, 0], fe[:, 0], fe[:, c]))
+            worst = max(worst, error.max() / cp.PRESSURE)
+    return worst
+
+
+CASES = {
+    # case: scene, its spacing, levels of spacing, error function, extra overrides per spacing
+    "geostatic": ("geostatic_column.toml", 0.02, [0.04, 0.02, 0.01], geostatic_error),
+    "wave": ("elastic_bar.toml", 0.01, [0.01, 0.005, 0.0025], wave_error),
+    "crack_plate": ("crack_plate.toml", 0.01, [], crack_plate_error),
+}
+RATIOS = [1.2, 1.5, 2.0]
+CFLS = [0.1, 0.2, 0.3]
+DEFAULT_RATIO, DEFAULT_CFL = 1.3, 0.3
+
+
+def variants(case, quick):
+    scene, spacing, spacings, _ = CASES[case]
+    out = [("default", spacing, DEFAULT_RATIO, DEFAULT_CFL)]
+    out += [("spacing", s, DEFAULT_RATIO, DEFAULT_CFL) for s in spacings if s != spacing]
+    out += [("h/dx", spacing, r, DEFAULT_CFL) for r in RATIOS]
+    out += [("cfl", spacing, DEFAULT_RATIO, c) for c in CFLS if c != DEFAULT_CFL]
+    if quick:
+        out = [v for v in out if v[1] >= spacing][:2]
+    return out
+
+
+def overrides_for(case, spacing, ratio, cfl):
+    o = [f"scene.spacing={spacing}", f"scene.smoothing_ratio={ratio}", f"time_step.cfl={cfl}"]
+    if case == "wave":
+        # A wall at least one support thick at h/dx = 2 (4 dx) for every spacing studied.
+        o.append("bodies.wall.box.lower=[-0.045, 0.0]")
+    return o
+
+
+def pareto(rows):
+    """Indices of the rows no other row beats in both time and error."""
+    front, best = [], math.inf
+    for k in sorted(range(len(rows)), key=lambda k: (rows[k]["seconds"], rows[k]["error"])):
+        if rows[k]["error"] < best:
+            front.append(k)
+            best = rows[k]["error"]
+    return set(front)
+
+
+def order(rows, key):
+    """Least-squares slope of log(error) against log(key) over the rows."""
+    if len(rows) < 2:
+        return float("nan")
+    x = np.log([r[key] for r in rows])
+    y = np.log([r["error"] for r in rows])
+    return float(np.polyfit(x, y, 1)[0])
+
+
+def figure(rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 5))
+    markers = {"default": "o", "spacing": "s", "h/dx": "^", "cfl": "v"}
+    for colour, case in zip(("C0", "C1", "C2"), CASES):
+        mine = [r for r in rows if r["case"] == case]
+        if not mine:
+            continue
+        front = sorted((mine[k] for k in pareto(mine)), key=lambda r: r["seconds"])
+        ax.plot([r["seconds"] for r in front], [r["error"] for r in front], "-", color=colour,
+                alpha=0.5, label=f"{case}: Pareto front")
+        for r in mine:
+            ax.plot(r["seconds"], r["error"], markers[r["varied"]], color=colour)
+            ax.annotate(r["label"], (r["seconds"], r["error"]), fontsize=7,
+                        textcoords="offset points", xytext=(4, 2))
+    for varied, m in markers.items():
+        ax.plot([], [], m, color="grey", label=f"varied: {varied}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("wall time, 1 thread (s)")
+    ax.set_ylabel("relative error against the reference")
+    ax.set_title("What accuracy costs in time")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def main(binary, out_dir, quick):
+    os.makedirs(out_dir, exist_ok=True)
+    rows = []
+    for case in CASES:
+        scene, _, _, error_of = CASES[case]
+        for varied, spacing, ratio, cfl in variants(case, quick):
+            with tempfile.TemporaryDirectory() as work:
+                run_dir = os.path.join(work, "run")
+                seconds, summary = run(binary, scene, overrides_for(case, spacing, ratio, cfl),
+                                       run_dir)
+                error = error_of(run_dir, spacing, ratio)
+            label = {"default": "default", "spacing": f"dx {spacing}", "h/dx": f"h/dx {ratio}",
+                     "cfl": f"CFL {cfl}"}[varied]
+            row = {"case": case, "varied": varied, "label": label, "spacing": spacing,
+                   "h_over_dx": ratio, "cfl": cfl, "particles": summary["particles"],
+                   "steps": summary["steps"], "dt": summary["sim_time"] / summary["steps"],
+                   "seconds": round(seconds, 3), "error": error}
+            rows.append(row)
+            print(f"{case:12s} {label:12s} {summary['particles']:7d} particles "
+                  f"{summary['steps']:6d} steps {seconds:8.2f} s  error {error:.3e}", flush=True)
+    with open(os.path.join(out_dir, "accuracy_cost.csv"), "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    for case in CASES:
+        mine = [r for r in rows if r["case"] == case]
+        by_space = [r for r in mine if r["varied"] in ("default", "spacing")]
+        by_time = [r for r in mine if (r["varied"] in ("default", "cfl"))]
+        print(f"{case}: order in space {order(by_space, 'spacing'):.2f} "
+              f"(error ~ dx^p over {len(by_space)} levels), "
+              f"in time {order(by_time, 'dt'):.2f} (error ~ dt^p over {len(by_time)} levels)")
+    figure(rows, os.path.join(out_dir, "accuracy_cost.png"))
+    return 0
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 3:
+        print(__doc__)
+        sys.exit(2)
+    sys.exit(main(sys.argv[1], sys.argv[2], "--quick" in sys.argv[3:]))

@@ -98,41 +98,43 @@ struct RatePair {
     if (r2 == 0) return;  // coincident particles: no direction, no gradient
     const auto [r, factor] = kernel.from_squared(r2);
     const Vec<D> g = xij * factor;
+    // The failure marks only scale a pair's terms, by eta_i on i's side and eta_j on j's:
+    // each term is computed once, unscaled, and the two sides take it with their factor.
+    Real eta_i = 1, eta_j = 1;
+    if constexpr (Terms::coupling == Coupling::paper) {
+      eta_i = o.eta, eta_j = d.eta[j];
+    } else if constexpr (Terms::coupling == Coupling::pairwise) {
+      eta_i = eta_j = o.eta * d.eta[j];
+    }
     // The velocity gradient takes the plain g (corrected per particle afterwards); the
     // conservative sums take the corrected, still antisymmetric, g~ when the effect is on.
-    Vec<D> gi = corrected(i, j, g), gj = gi;  // G_ij and -G_ji
-    Vec<D> li = g, lj = g;
-    if constexpr (Terms::coupling == Coupling::paper) {
-      gi *= o.eta, li *= o.eta;
-      gj *= d.eta[j], lj *= d.eta[j];
-    } else if constexpr (Terms::coupling == Coupling::pairwise) {
-      const Real eta = o.eta * d.eta[j];
-      gi *= eta, li *= eta;
-      gj = gi, lj = li;
-    }
+    const Vec<D> gc = corrected(i, j, g);
     Vec<D> vij;
     for (int k = 0; k < D; ++k)
       vij[k] = o.v[k] - d.v[k][j];
-    const Real mj = d.mass[j];
+    const Real side_i = d.mass[j] * eta_i, side_j = o.mass * eta_j;
 
-    o.drho += mj * vij.dot(gi);
-    d.drho[j] += o.mass * vij.dot(gj);
+    const Real divergence = vij.dot(gc);
+    o.drho += side_i * divergence;
+    d.drho[j] += side_j * divergence;
 
     const Mat<D> a = pair_tensor(o, j, xij, vij, r2, r);
-    const Vec<D> agi = a * gi, agj = a * gj;
+    const Vec<D> ag = a * gc;
     for (int k = 0; k < D; ++k) {
-      o.acceleration[k] += mj * agi[k];
-      d.acceleration[k][j] -= o.mass * agj[k];
+      o.acceleration[k] += side_i * ag[k];
+      d.acceleration[k][j] -= side_j * ag[k];
     }
     if constexpr (Terms::energy) {
-      o.denergy -= Real(0.5) * mj * vij.dot(agi);
-      d.denergy[j] -= Real(0.5) * o.mass * vij.dot(agj);
+      const Real work = Real(0.5) * vij.dot(ag);
+      o.denergy -= side_i * work;
+      d.denergy[j] -= side_j * work;
     }
-    const Real volume_j = d.volume[j];
+    const Real volume_i = d.volume[j] * eta_i, volume_j = o.volume * eta_j;
     for (int p = 0; p < D; ++p)
       for (int q = 0; q < D; ++q) {
-        o.velocity_gradient[p * D + q] -= volume_j * vij[p] * li[q];
-        d.velocity_gradient[p * D + q][j] -= o.volume * vij[p] * lj[q];
+        const Real outer = vij[p] * g[q];
+        o.velocity_gradient[p * D + q] -= volume_i * outer;
+        d.velocity_gradient[p * D + q][j] -= volume_j * outer;
       }
   }
 

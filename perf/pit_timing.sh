@@ -3,6 +3,7 @@
 # given binaries, on 1 and 2 threads, REPS times each, interleaved, after checking that both
 # cores are free (two busy loops side by side: user time about twice wall time).
 #   perf/pit_timing.sh REPS BINARY...     e.g. perf/pit_timing.sh 3 build/release/apps/iksph
+# With PIT_TIMING_KEEP=DIR the last run's results folder is kept there.
 set -euo pipefail
 reps=$1
 shift
@@ -32,4 +33,5 @@ PY
     done
   done
 done
+if [ -n "${PIT_TIMING_KEEP:-}" ]; then rm -rf "$PIT_TIMING_KEEP" && cp -r "$work/run" "$PIT_TIMING_KEEP"; fi
 both_cores

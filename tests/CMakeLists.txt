@@ -53,3 +53,7 @@ set_tests_properties(cli_reliability PROPERTIES LABELS cases)
 add_test(NAME crack_plate_against_fe
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_crack_plate_fe.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(crack_plate_against_fe PROPERTIES LABELS verification)
+# The reduced pit with walls against the source's findings it reproduces (issue 6), a few s.
+add_test(NAME pit_findings
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_pit_findings.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
+set_tests_properties(pit_findings PROPERTIES LABELS cases)

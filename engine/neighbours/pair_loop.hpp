@@ -13,7 +13,6 @@
 // Both return the number of times they called fn.
 #pragma once
 
-#include <algorithm>
 #include <array>
 
 #include "engine/neighbours/cell_grid.hpp"
@@ -90,7 +89,7 @@ inline std::size_t pairs_of_base(const CellGrid<D>& grid, const PositionView<D>&
     if (!inside(ca)) continue;
     const Index a = grid.linear(ca);
     if (grid.begin(a) == grid.end(a)) continue;
-    std::array<ParticleRange, 4> ranges;
+    std::array<ParticleRange, C08<D>::corner_count / 2> ranges;  // one per group
     int range_count = 0;
     for (int g = 0; g < source.group_count; ++g) {
       const auto& group = source.groups[g];

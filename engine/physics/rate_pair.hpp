@@ -8,9 +8,7 @@
 // Every optional term is a template flag, so an effect that is off costs no instruction.
 #pragma once
 
-#include <algorithm>
 #include <array>
-#include <cmath>
 
 #include "engine/core/tensor.hpp"
 #include "engine/kernels/cubic_spline.hpp"

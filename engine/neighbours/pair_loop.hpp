@@ -4,10 +4,11 @@
 //
 // for_each_pair visits every unordered pair once and lets fn write both particles; for each
 // particle i it runs over all of i's partners in one go, so fn may keep i's share in an
-// accumulator (pair_functor.hpp). Threads share a colour at a time (C08, see colouring.hpp),
-// so no two threads ever write the same particle and no atomics are needed. The order in
-// which a particle receives its pair contributions is fixed by colour, base cell and position
-// in the cells, never by the thread schedule: results are bit-identical for any thread count.
+// accumulator (pair_functor.hpp). Threads share the slabs of one parity at a time
+// (colouring.hpp), so no two threads ever write the same particle and no atomics are needed.
+// The order in which a particle receives its pair contributions is fixed by parity, slab,
+// base cell and position in the cells, never by the thread schedule: results are
+// bit-identical for any thread count.
 // A batched functor (pair_functor.hpp) gets the same pairs in the same order, a cell's worth
 // at a time, after its prepare() has worked out per-pair values for the whole batch.
 //
@@ -218,6 +219,30 @@ inline std::size_t batched_pairs_of_base(const CellGrid<D>& grid, const Position
 
 }  // namespace detail
 
+namespace detail {
+
+// Runs base_fn(base) for every base cell, slab by slab, the slabs of one parity in parallel.
+// Static blocks of slabs, not dynamic chunks: neighbouring chunks on different threads write
+// adjacent cells, whose particles share cache lines (dynamic(8) over C08 colours ran slower
+// on 2 threads than on 1, perf/RESULTS.md). The implicit barrier at the end of the loop
+// separates the parities.
+template <int D, class BaseFn>
+void for_each_base_by_slabs(const IVec<D>& dims, BaseFn& base_fn) {
+  using Slabs = SlabSchedule<D>;
+  const Index per_slab = Slabs::bases_per_slab(dims);
+  for (int parity = 0; parity < Slabs::parity_count; ++parity) {
+    const Index slabs = Slabs::slabs_of_parity(dims, parity);
+#pragma omp for schedule(static)
+    for (Index j = 0; j < slabs; ++j) {
+      const Index slab = Slabs::slab(parity, j);
+      for (Index k = 0; k < per_slab; ++k)
+        base_fn(Slabs::base(dims, slab, k));
+    }
+  }
+}
+
+}  // namespace detail
+
 template <int D, class PairFn>
 std::size_t for_each_pair(const CellGrid<D>& grid, const PositionView<D>& pos, Real radius,
                           PairFn&& fn) {
@@ -228,26 +253,19 @@ std::size_t for_each_pair(const CellGrid<D>& grid, const PositionView<D>& pos, R
 #pragma omp parallel reduction(+ : calls)
     {
       detail::BatchRoom<D> room;
-      for (int colour = 0; colour < C08<D>::colour_count; ++colour) {
-        const Index bases = C08<D>::bases_of_colour(dims, colour);
-#pragma omp for schedule(static)
-        for (Index k = 0; k < bases; ++k)
-          calls += detail::batched_pairs_of_base(grid, pos, C08<D>::base(dims, colour, k), r2max,
-                                                 fn, room);
-      }
+      auto base_fn = [&](const IVec<D>& base) {
+        calls += detail::batched_pairs_of_base(grid, pos, base, r2max, fn, room);
+      };
+      detail::for_each_base_by_slabs(dims, base_fn);
     }
   } else {
     decltype(auto) acc = as_accumulating(fn);
 #pragma omp parallel reduction(+ : calls)
-    for (int colour = 0; colour < C08<D>::colour_count; ++colour) {
-      const Index bases = C08<D>::bases_of_colour(dims, colour);
-      // The implicit barrier at the end of the loop separates the colours. Static halves, not
-      // dynamic chunks: neighbouring chunks on different threads write adjacent cells, whose
-      // particles share cache lines; dynamic(8) ran slower on 2 threads than on 1
-      // (perf/RESULTS.md).
-#pragma omp for schedule(static)
-      for (Index k = 0; k < bases; ++k)
-        calls += detail::pairs_of_base(grid, pos, C08<D>::base(dims, colour, k), r2max, acc);
+    {
+      auto base_fn = [&](const IVec<D>& base) {
+        calls += detail::pairs_of_base(grid, pos, base, r2max, acc);
+      };
+      detail::for_each_base_by_slabs(dims, base_fn);
     }
   }
   return calls;

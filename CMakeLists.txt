@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(IKSPH_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(IKSPH_BUILD_PERF "Build the Google Benchmark programs in perf/" ON)
 option(IKSPH_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(IKSPH_SINGLE_PRECISION "Compute in float instead of double (the accuracy study)" OFF)
 
 include(cmake/Dependencies.cmake)
 

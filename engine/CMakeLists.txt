@@ -17,3 +17,6 @@ target_link_libraries(iksph_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX tomlp
 # sqrt need not set errno (a negative argument is caught as a non-finite value anyway); with
 # errno it cannot run in vector lanes, which the kernel's batched distances rely on.
 target_compile_options(iksph_engine PUBLIC -fno-math-errno)
+if(IKSPH_SINGLE_PRECISION)
+  target_compile_definitions(iksph_engine PUBLIC IKSPH_SINGLE_PRECISION)
+endif()

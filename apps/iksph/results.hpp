@@ -136,6 +136,7 @@ void write_summary(const fs::path& dir, const Scene& scene, Simulation<D>& sim, 
   j << "{\n  \"scene\": " << json_string(scene.name)
     << ",\n  \"source\": " << json_string(scene.source)
     << ",\n  \"version\": " << json_string(IKSPH_VERSION)
+    << ",\n  \"precision\": " << json_string(kPrecisionName)
     << ",\n  \"threads\": " << omp_get_max_threads()
     << ",\n  \"particles\": " << sim.particles().size() << ",\n  \"particles_by_role\": {";
   const char* sep = "";

@@ -11,7 +11,8 @@ namespace iksph {
 namespace {
 
 constexpr char kMagic[8] = {'I', 'K', 'S', 'P', 'H', 'C', 'K', 'P'};
-constexpr std::uint32_t kFormat = 1;
+// Format 2 records the bytes of a real number: a float build's checkpoint is not a double's.
+constexpr std::uint32_t kFormat = 2;
 
 Field field_named(const std::string& name, const std::string& what) {
   for (int k = 0; k < kFieldCount; ++k)
@@ -78,6 +79,7 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint<D>& ch
   header.put(kMagic);
   header.put(kFormat);
   header.put<std::uint32_t>(D);
+  header.put<std::uint32_t>(sizeof(Real));
   header.put<std::uint64_t>(payload.bytes().size());
   header.put(fnv1a(payload.bytes()));
   AtomicFile file(path);
@@ -106,6 +108,10 @@ Checkpoint<D> read_checkpoint(const std::filesystem::path& path) {
   if (const auto dim = header.get<std::uint32_t>(); dim != D)
     throw InputError(what + ": a " + std::to_string(dim) + "D checkpoint for a " +
                      std::to_string(D) + "D scene");
+  if (const auto real_bytes = header.get<std::uint32_t>(); real_bytes != sizeof(Real))
+    throw InputError(what + ": written by a build computing in " +
+                     (real_bytes == 4 ? std::string("float") : std::string("double")) +
+                     ", this one computes in " + kPrecisionName);
   const auto size = header.get<std::uint64_t>();
   const auto checksum = header.get<std::uint64_t>();
   if (size != header.remaining())

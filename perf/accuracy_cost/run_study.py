@@ -2,12 +2,14 @@
 """What accuracy costs in time: the verification cases with exact answers, and the crack plate
 against its finite-element reference, run with one accuracy setting changed at a time.
 
-usage: run_study.py IKSPH_BINARY OUT_DIR [--quick]
+usage: run_study.py IKSPH_BINARY OUT_DIR [--quick] [--float FLOAT_BINARY]
 
 For each run: the error against the reference and the wall time of `iksph run` on one thread.
 Writes OUT_DIR/accuracy_cost.csv and OUT_DIR/accuracy_cost.png (error against time, log-log,
 each case's Pareto front joined), and prints the observed convergence orders. --quick runs
-the coarsest levels only (a smoke test of the script itself).
+the coarsest levels only (a smoke test of the script itself). --float names a build that
+computes in float (`cmake --preset release-float && cmake --build --preset release-float`):
+each case's spacing levels are run with it too.
 
 Cases and their errors (each is relative, so the cases share one axis):
 - geostatic: cases/geostatic_column.toml. RMS of sigma_yy - (-rho g depth) over the particles
@@ -15,13 +17,16 @@ Cases and their errors (each is relative, so the cases share one axis):
 - wave: cases/elastic_bar.toml, a laterally confined bar hitting a fixed wall at 0.1 m/s. The
   compression front's position at t = 0.025 s (where the bar's velocity has fallen half way)
   against c_P t, c_P = sqrt((K + 4G/3) / rho). Reference: the exact front.
+- cantilever: cases/cantilever_plate.toml, 0.3 s (about one period). The period, twice the
+  time between the first two minima of the kinetic energy (at the extreme deflections), against
+  the plane-strain thin-plate period 0.254 s. Reference: the beam theory of the scene's
+  comment; at these resolutions the error is mostly the method's (cases/README.md).
 - crack_plate: cases/crack_plate.toml. The largest |SPH - FE| of sigma_1 and sigma_2 over P
   more than 0.15 m from both tips, on the lines through the tips and along the normal.
   Reference: CalculiX (cases/reference/crack_plate). Spacing is not varied: the profile reader
   and the smoothed reference are for dx = 0.01.
 Settings varied, one at a time from each scene's own: spacing (three levels), h/dx (1.2,
-1.5, 2.0), the CFL number (0.1, 0.2, 0.3). Float against double is not studied: the engine
-computes in double only (Real = double).
+1.5, 2.0), the CFL number (0.1, 0.2, 0.3); and, with --float, the precision.
 """
 import csv
 import json
@@ -83,6 +88,30 @@ def wave_error(out, spacing, ratio):
     return abs(x_half - front) / front
 
 
+CANTILEVER_PERIOD = 0.254  # s, plane-strain thin plate (cases/cantilever_plate.toml)
+
+
+def cantilever_error(out, spacing, ratio):
+    with open(os.path.join(out, "history.csv")) as f:
+        rows = list(csv.DictReader(f))
+    t = np.array([float(r["time"]) for r in rows])
+    k = np.array([float(r["kinetic_energy"]) for r in rows])
+    # Minima at rest, not the ripples of the first steps: below 1 % of the largest energy.
+    low = k < 0.01 * k.max()
+    minima = [i for i in range(1, len(k) - 1) if low[i] and k[i] < k[i - 1] and k[i] <= k[i + 1]]
+    if len(minima) < 2:
+        raise RuntimeError(f"{out}: fewer than two rests of the plate in its history")
+
+    def refined(i):  # the parabola's vertex through three samples
+        (t0, t1, t2), (k0, k1, k2) = t[i - 1:i + 2], k[i - 1:i + 2]
+        d = (t1 - t0) * (k1 - k2) - (t1 - t2) * (k1 - k0)
+        num = (t1 - t0) ** 2 * (k1 - k2) - (t1 - t2) ** 2 * (k1 - k0)
+        return t1 - 0.5 * num / d if d != 0 else t1
+
+    period = 2 * (refined(minima[1]) - refined(minima[0]))
+    return abs(period - CANTILEVER_PERIOD) / CANTILEVER_PERIOD
+
+
 def crack_plate_error(out, spacing, ratio):
     import compare_crack_plate as cp
     points, arrays = last_frame(out)
@@ -101,6 +130,7 @@ CASES = {
     # case: scene, its spacing, levels of spacing, error function, extra overrides per spacing
     "geostatic": ("geostatic_column.toml", 0.02, [0.04, 0.02, 0.01], geostatic_error),
     "wave": ("elastic_bar.toml", 0.01, [0.01, 0.005, 0.0025], wave_error),
+    "cantilever": ("cantilever_plate.toml", 0.002, [0.004, 0.002, 0.001], cantilever_error),
     "crack_plate": ("crack_plate.toml", 0.01, [], crack_plate_error),
 }
 RATIOS = [1.2, 1.5, 2.0]
@@ -108,14 +138,16 @@ CFLS = [0.1, 0.2, 0.3]
 DEFAULT_RATIO, DEFAULT_CFL = 1.3, 0.3
 
 
-def variants(case, quick):
+def variants(case, quick, with_float):
     scene, spacing, spacings, _ = CASES[case]
     out = [("default", spacing, DEFAULT_RATIO, DEFAULT_CFL)]
     out += [("spacing", s, DEFAULT_RATIO, DEFAULT_CFL) for s in spacings if s != spacing]
     out += [("h/dx", spacing, r, DEFAULT_CFL) for r in RATIOS]
     out += [("cfl", spacing, DEFAULT_RATIO, c) for c in CFLS if c != DEFAULT_CFL]
+    if with_float:
+        out += [("float", s, DEFAULT_RATIO, DEFAULT_CFL) for s in (spacings or [spacing])]
     if quick:
-        out = [v for v in out if v[1] >= spacing][:2]
+        out = [v for v in out if v[1] >= spacing][:2] + [v for v in out if v[0] == "float"][:1]
     return out
 
 
@@ -124,6 +156,8 @@ def overrides_for(case, spacing, ratio, cfl):
     if case == "wave":
         # A wall at least one support thick at h/dx = 2 (4 dx) for every spacing studied.
         o.append("bodies.wall.box.lower=[-0.045, 0.0]")
+    if case == "cantilever":
+        o += ["stages.0.time=0.3", "output.history_every=5"]
     return o
 
 
@@ -151,8 +185,8 @@ def figure(rows, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 5))
-    markers = {"default": "o", "spacing": "s", "h/dx": "^", "cfl": "v"}
-    for colour, case in zip(("C0", "C1", "C2"), CASES):
+    markers = {"default": "o", "spacing": "s", "h/dx": "^", "cfl": "v", "float": "x"}
+    for colour, case in zip(("C0", "C1", "C2", "C3"), CASES):
         mine = [r for r in rows if r["case"] == case]
         if not mine:
             continue
@@ -176,20 +210,22 @@ def figure(rows, path):
     fig.savefig(path, dpi=120)
 
 
-def main(binary, out_dir, quick):
+def main(binary, out_dir, quick, float_binary):
     os.makedirs(out_dir, exist_ok=True)
     rows = []
     for case in CASES:
         scene, _, _, error_of = CASES[case]
-        for varied, spacing, ratio, cfl in variants(case, quick):
+        for varied, spacing, ratio, cfl in variants(case, quick, float_binary is not None):
+            chosen = float_binary if varied == "float" else binary
             with tempfile.TemporaryDirectory() as work:
                 run_dir = os.path.join(work, "run")
-                seconds, summary = run(binary, scene, overrides_for(case, spacing, ratio, cfl),
+                seconds, summary = run(chosen, scene, overrides_for(case, spacing, ratio, cfl),
                                        run_dir)
                 error = error_of(run_dir, spacing, ratio)
             label = {"default": "default", "spacing": f"dx {spacing}", "h/dx": f"h/dx {ratio}",
-                     "cfl": f"CFL {cfl}"}[varied]
-            row = {"case": case, "varied": varied, "label": label, "spacing": spacing,
+                     "cfl": f"CFL {cfl}", "float": f"float dx {spacing}"}[varied]
+            row = {"case": case, "varied": varied, "label": label,
+                   "precision": summary.get("precision", "double"), "spacing": spacing,
                    "h_over_dx": ratio, "cfl": cfl, "particles": summary["particles"],
                    "steps": summary["steps"], "dt": summary["sim_time"] / summary["steps"],
                    "seconds": round(seconds, 3), "error": error}
@@ -207,6 +243,11 @@ def main(binary, out_dir, quick):
         print(f"{case}: order in space {order(by_space, 'spacing'):.2f} "
               f"(error ~ dx^p over {len(by_space)} levels), "
               f"in time {order(by_time, 'dt'):.2f} (error ~ dt^p over {len(by_time)} levels)")
+        for f in (r for r in mine if r["varied"] == "float"):
+            same = [r for r in by_space if r["spacing"] == f["spacing"]]
+            if same:
+                print(f"{case}: float at dx {f['spacing']}: error {f['error']:.3e} against "
+                      f"{same[0]['error']:.3e} in double, time x{f['seconds'] / same[0]['seconds']:.2f}")
     figure(rows, os.path.join(out_dir, "accuracy_cost.png"))
     return 0
 
@@ -215,4 +256,6 @@ if __name__ == "__main__":
     if len(sys.argv) < 3:
         print(__doc__)
         sys.exit(2)
-    sys.exit(main(sys.argv[1], sys.argv[2], "--quick" in sys.argv[3:]))
+    rest = sys.argv[3:]
+    float_binary = rest[rest.index("--float") + 1] if "--float" in rest else None
+    sys.exit(main(sys.argv[1], sys.argv[2], "--quick" in rest, float_binary))

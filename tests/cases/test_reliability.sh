@@ -89,6 +89,12 @@ cp -r "$work/killed_copy" "$work/truncated" && only_newest "$work/truncated"
 f=$(newest "$work/truncated")
 truncate -s $(($(stat -c %s "$f") - 100)) "$f"
 expect_refusal "truncated checkpoint" "truncated" "$pit" --resume "$work/truncated"
+# The header's real size (offset 16: after the magic, the format and the dimension) as a float
+# build writes it: a double build refuses the checkpoint by name.
+cp -r "$work/killed_copy" "$work/float" && only_newest "$work/float"
+printf '\x04' | dd of="$(newest "$work/float")" bs=1 seek=16 conv=notrunc status=none
+expect_refusal "checkpoint of a float build" "written by a build computing in float" \
+  "$pit" --resume "$work/float"
 expect_refusal "checkpoint of another scene" "written for another scene" \
   "$pit" --resume "$work/killed_copy" --set physics.damping=8
 mkdir -p "$work/none"

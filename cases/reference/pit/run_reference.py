@@ -36,6 +36,8 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CASES = os.path.abspath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, os.path.join(CASES, "..", "apps", "iksph"))
+from iksph_failures import inside_polygon  # noqa: E402  (the excavation parts as the app reads them)
 WORK = os.environ.get("PIT_REFERENCE_WORK", os.path.join(tempfile.gettempdir(), "iksph_pit_fe"))
 G = 9.81
 DX = 0.5
@@ -60,19 +62,6 @@ def materials_of(scene, ratio):
 def inside_box(x, y, box):
     (x0, y0), (x1, y1) = box["lower"], box["upper"]
     return (x >= x0) & (x <= x1) & (y >= y0) & (y <= y1)
-
-
-def inside_polygon(x, y, polygon):
-    """Even-odd rule, vectorised over points."""
-    inside = np.zeros_like(x, dtype=bool)
-    n = len(polygon)
-    for k in range(n):
-        (xa, ya), (xb, yb) = polygon[k], polygon[(k + 1) % n]
-        crosses = (ya > y) != (yb > y)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            at = xa + (y - ya) * (xb - xa) / (yb - ya)
-        inside ^= crosses & (x < at)
-    return inside
 
 
 def mesh():
@@ -211,7 +200,7 @@ def run_case(scene_name, ratio):
     names = material_of_elements(scene, centres)
     parts, taken = [], np.zeros(len(centres), dtype=bool)
     for part in scene["excavation"]:
-        p = inside_polygon(centres[:, 0], centres[:, 1], part["polygon"]) & ~taken
+        p = inside_polygon(centres, part["polygon"]) & ~taken
         parts.append(p)
         taken |= p
     tag = f"{os.path.splitext(scene_name)[0]}_{ratio if ratio is not None else 'none'}"

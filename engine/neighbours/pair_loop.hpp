@@ -217,10 +217,6 @@ inline std::size_t batched_pairs_of_base(const CellGrid<D>& grid, const Position
   return calls;
 }
 
-}  // namespace detail
-
-namespace detail {
-
 // Runs base_fn(base) for every base cell, slab by slab, the slabs of one parity in parallel.
 // Static blocks of slabs, not dynamic chunks: neighbouring chunks on different threads write
 // adjacent cells, whose particles share cache lines (dynamic(8) over C08 colours ran slower

@@ -102,15 +102,31 @@ void CellGrid<D>::sort(ParticleStore<D>& store, const PositionView<D>& keys) {
   for (Index c = 0; c < cell_count_; ++c)
     cell_start_[c + 1] += cell_start_[c];
   new_to_old_.resize(n);
-  // Between two steps few particles change cells, often none: then the order is already
-  // sorted and the counting sort (stable) would be the identity, so the fields are not moved.
-  if (std::is_sorted(cell_of_.begin(), cell_of_.end())) {
+  // Within a cell the particles stay in the order of their ids, whatever order they arrived in:
+  // the lattice order they were made in, so that a particle's partners come in the same
+  // spatial pattern step after step and the pair loop's distance and approach branches keep
+  // predicting well (with the order of arrival they did not: the pair phase grew from 6.0 to
+  // 8.2 ms a step over the pit run, perf/RESULTS.md). Between two steps few particles change
+  // cells, often none: then the order is already right and the fields are not moved.
+  const auto id = store.integer(Field::id);
+  const auto before = [&](Index a, Index b) {
+    return cell_of_[a] < cell_of_[b] || (cell_of_[a] == cell_of_[b] && id[a] < id[b]);
+  };
+  bool in_order = true;
+  for (Index i = 1; i < n && in_order; ++i)
+    in_order = before(i - 1, i);
+  if (in_order) {
     std::iota(new_to_old_.begin(), new_to_old_.end(), Index(0));
     return;
   }
   cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (Index i = 0; i < n; ++i)
     new_to_old_[cursor_[cell_of_[i]]++] = i;
+  // Insertion sort by id inside each cell: a few particles a cell, nearly in order already.
+  for (Index c = 0; c < cell_count_; ++c)
+    for (Index k = cell_start_[c] + 1; k < cell_start_[c + 1]; ++k)
+      for (Index m = k; m > cell_start_[c] && id[new_to_old_[m]] < id[new_to_old_[m - 1]]; --m)
+        std::swap(new_to_old_[m], new_to_old_[m - 1]);
   store.permute(new_to_old_);
 }
 

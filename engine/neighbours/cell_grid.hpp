@@ -30,8 +30,8 @@ class CellGrid {
     fit(PositionView<D>(store), store.integer(Field::id), cell_size, core_box);
   }
 
-  // Counting sort of the store by the cells of `keys`, stable within each cell; rebuilds the
-  // cell ranges. Post: the particles of cell c are [begin(c), end(c)).
+  // Counting sort of the store by the cells of `keys`, by id within each cell; rebuilds the
+  // cell ranges. Post: the particles of cell c are [begin(c), end(c)), in increasing id.
   void sort(ParticleStore<D>& store, const PositionView<D>& keys);
   void sort(ParticleStore<D>& store) { sort(store, PositionView<D>(store)); }
 

@@ -165,8 +165,11 @@ struct RatePair {
         a(p, q) = a(q, p) = o.specific_stress[k] + d.specific_stress[k][j];
       }
     if constexpr (Terms::viscosity) {
-      const Real vx = vij.dot(xij);
-      if (vx < 0) {  // only approaching pairs are damped
+      // Only approaching pairs are damped: mu = 0 for the others. Without a branch: once a body
+      // moves, the sign of v_ij . x_ij no longer follows the lattice, a branch on it mispredicts
+      // and cost the pit's later stages a quarter of their pair time (perf/RESULTS.md).
+      const Real vx = std::min(vij.dot(xij), Real(0));
+      {
         // mu = h vx / (r2 + 0.01 h^2) and the division by the mean density share one
         // reciprocal: divisions are much of a pair's cost.
         const Real spread = r2 + Real(0.01) * d.h * d.h;

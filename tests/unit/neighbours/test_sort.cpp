@@ -1,4 +1,5 @@
-// The cell sort: results do not depend on the input order, ids survive, removal is exact.
+// The cell sort: results do not depend on the input order (to the bit: within a cell the
+// particles go by id), ids survive, removal is exact.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <numeric>
@@ -48,14 +49,15 @@ TEMPLATE_TEST_CASE_SIG("sorted results do not depend on the input order", "[neig
   for (unsigned seed : {1u, 2u, 3u}) {
     ParticleStore<D> other = shuffled(original, seed);
     const std::vector<Real> got = density_by_id(other, radius);
-    // The same terms summed in another order within a cell: round-off only.
+    // Cells, and the ids within them, fix the order of every sum: the same bits.
     for (std::size_t k = 0; k < got.size(); ++k)
-      REQUIRE(got[k] == Approx(reference[k]).epsilon(1e-12));
+      REQUIRE(got[k] == reference[k]);
   }
 }
 
-TEST_CASE("the sort keeps each particle's fields together and groups cells", "[neighbours][sort]") {
-  ParticleStore<2> store = test::uniform_random<2>(500, 1.0, 29);
+TEST_CASE("the sort keeps each particle's fields together and groups cells by id",
+          "[neighbours][sort]") {
+  ParticleStore<2> store = shuffled(test::uniform_random<2>(500, 1.0, 29), 5);
   store.enable(Field::energy);
   auto energy = store.real(Field::energy);
   auto ids = store.integer(Field::id);
@@ -73,8 +75,10 @@ TEST_CASE("the sort keeps each particle's fields together and groups cells", "[n
   }
   REQUIRE(std::all_of(seen.begin(), seen.end(), [](Index c) { return c == 1; }));
   for (Index c = 0; c < grid.cell_count(); ++c)
-    for (Index i = grid.begin(c); i < grid.end(c); ++i)
+    for (Index i = grid.begin(c); i < grid.end(c); ++i) {
       REQUIRE(grid.linear(grid.coords_of(store.position_of(i))) == c);
+      if (i > grid.begin(c)) REQUIRE(ids[i - 1] < ids[i]);
+    }
 }
 
 TEST_CASE("removing particles keeps the others and their ids", "[particles][sort]") {

@@ -9,6 +9,7 @@
 // Every optional term is a template flag, so an effect that is off costs no instruction.
 #pragma once
 
+#include <algorithm>
 #include <array>
 
 #include "engine/core/tensor.hpp"
@@ -169,16 +170,14 @@ struct RatePair {
       // moves, the sign of v_ij . x_ij no longer follows the lattice, a branch on it mispredicts
       // and cost the pit's later stages a quarter of their pair time (perf/RESULTS.md).
       const Real vx = std::min(vij.dot(xij), Real(0));
-      {
-        // mu = h vx / (r2 + 0.01 h^2) and the division by the mean density share one
-        // reciprocal: divisions are much of a pair's cost.
-        const Real spread = r2 + Real(0.01) * d.h * d.h;
-        const Real rho = Real(0.5) * (o.rho + d.rho[j]);
-        const Real inverse = 1 / (spread * rho);
-        const Real mu = d.h * vx * rho * inverse;
-        const Real c = Real(0.5) * (o.sound_speed + d.sound_speed[j]);
-        a.diagonal().array() -= (-d.alpha * c * mu + d.beta * mu * mu) * (spread * inverse);
-      }
+      // mu = h vx / (r2 + 0.01 h^2) and the division by the mean density share one
+      // reciprocal: divisions are much of a pair's cost.
+      const Real spread = r2 + Real(0.01) * d.h * d.h;
+      const Real rho = Real(0.5) * (o.rho + d.rho[j]);
+      const Real inverse = 1 / (spread * rho);
+      const Real mu = d.h * vx * rho * inverse;
+      const Real c = Real(0.5) * (o.sound_speed + d.sound_speed[j]);
+      a.diagonal().array() -= (-d.alpha * c * mu + d.beta * mu * mu) * (spread * inverse);
     }
     if constexpr (Terms::artificial_stress) {
       Real f = kernel.value(r) * d.inv_w_dx;

@@ -154,7 +154,6 @@ inline void gather_batch(const CellGrid<D>& grid, const PositionView<D>& pos,
   for (int k = 0; k < s.count; ++k)
     candidates += s.ranges[k].end - s.ranges[k].begin;
   room.first.resize(count + 1);
-  room.batch.make_room(candidates);
   Index* __restrict partner = room.batch.partner.data();
   Real* __restrict r2_out = room.batch.r2.data();
   Index n = 0;

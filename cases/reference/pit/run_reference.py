@@ -37,7 +37,9 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 CASES = os.path.abspath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, os.path.join(CASES, "..", "apps", "iksph"))
+sys.path.insert(0, os.path.join(CASES, "..", "tests", "verification"))
 from iksph_failures import inside_polygon  # noqa: E402  (the excavation parts as the app reads them)
+from compare_crack_plate import principal as in_plane_principal  # noqa: E402
 WORK = os.environ.get("PIT_REFERENCE_WORK", os.path.join(tempfile.gettempdir(), "iksph_pit_fe"))
 G = 9.81
 DX = 0.5
@@ -160,10 +162,10 @@ def read_stresses(dat_path, count, steps):
 
 
 def principal(stress):
+    """Plane strain: the in-plane pair and sigma_zz, ascending."""
     sxx, syy, szz, sxy = stress.T
-    mean, half = 0.5 * (sxx + syy), 0.5 * (sxx - syy)
-    radius = np.sqrt(half ** 2 + sxy ** 2)
-    return np.sort(np.stack([mean + radius, mean - radius, szz], 1), axis=1)  # ascending
+    first, second = in_plane_principal(sxx, syy, sxy)
+    return np.sort(np.stack([first, second, szz], 1), axis=1)
 
 
 def cohesion_needed(stress, sin_phi):
@@ -175,16 +177,13 @@ def cohesion_needed(stress, sin_phi):
 
 def failure_modes(stress, strength):
     """0 intact, 1 tension, 2 shear (the engine's criterion); -1 for removed elements."""
-    sxx, syy, szz, sxy = stress.T
-    mean, half = 0.5 * (sxx + syy), 0.5 * (sxx - syy)
-    radius = np.sqrt(half ** 2 + sxy ** 2)
-    s = np.sort(np.stack([mean + radius, mean - radius, szz], 1), axis=1)  # ascending
+    s = principal(stress)
     s1, s3 = s[:, 2], s[:, 0]
     c_cos, sin_phi, tensile = strength
     major, minor = -s3, -s1
     shear = (major - minor) / 2 >= c_cos + (major + minor) / 2 * sin_phi
     mode = np.where(s1 >= tensile, 1, np.where(shear, 2, 0))
-    mode[np.isnan(sxx)] = -1
+    mode[np.isnan(stress[:, 0])] = -1
     return mode
 
 

@@ -1,6 +1,7 @@
 // Per-particle loops, threaded here so that physics code holds no OpenMP.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <span>
 
@@ -25,6 +26,38 @@ Real max_over_particles(Index n, Fn&& value, Real start) {
     if (v > result) result = v;
   }
   return result;
+}
+
+// Two maxima over particles in one pass: values(i) returns particle i's pair.
+template <class Fn>
+std::array<Real, 2> two_maxima_over_particles(Index n, Fn&& values, std::array<Real, 2> start) {
+  Real first = start[0], second = start[1];
+#pragma omp parallel for schedule(static) reduction(max : first, second)
+  for (Index i = 0; i < n; ++i) {
+    const std::array<Real, 2> v = values(i);
+    if (v[0] > first) first = v[0];
+    if (v[1] > second) second = v[1];
+  }
+  return {first, second};
+}
+
+// A per-particle pass that also reports on what it did: a sum and a maximum over particles.
+// The sum's order depends on the thread count, so it suits sums that order cannot change,
+// such as all_finite's zeros and NaN.
+struct SumAndMax {
+  Real sum = 0, max = 0;
+};
+
+template <class Fn>
+SumAndMax sum_and_max_over_particles(Index n, Fn&& fn) {
+  Real sum = 0, max = 0;
+#pragma omp parallel for schedule(static) reduction(+ : sum) reduction(max : max)
+  for (Index i = 0; i < n; ++i) {
+    const SumAndMax r = fn(i);
+    sum += r.sum;
+    if (r.max > max) max = r.max;
+  }
+  return {sum, max};
 }
 
 // How many particles satisfy the predicate (which may also write particle i's own data).

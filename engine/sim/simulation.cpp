@@ -150,26 +150,18 @@ Real Simulation<D>::allowed_time_step() const {
   // Inverse time scales, maximised: max over i of (c + |v|) / (C h) and sqrt(|a| / h) / C_f.
   // Both are increasing in c + |v| and |a|^2, so those are maximised and transformed once.
   const auto n = store_.size();
-  const Real fastest_signal = max_over_particles(
+  const auto [fastest_signal, largest_a2] = two_maxima_over_particles(
       n,
-      [&](Index i) {
-        if (held(i) == HeldAxes::all) return Real(0);
-        Real v2 = 0;
-        for (int d = 0; d < D; ++d)
+      [&](Index i) -> std::array<Real, 2> {
+        if (held(i) == HeldAxes::all) return {0, 0};
+        Real v2 = 0, a2 = 0;
+        for (int d = 0; d < D; ++d) {
           v2 += v[d][i] * v[d][i];
-        return models_[material_index[i]].wave_speed() + std::sqrt(v2);
-      },
-      Real(0));
-  const Real largest_a2 = max_over_particles(
-      n,
-      [&](Index i) {
-        if (held(i) == HeldAxes::all) return Real(0);
-        Real a2 = 0;
-        for (int d = 0; d < D; ++d)
           a2 += a[d][i] * a[d][i];
-        return a2;
+        }
+        return {models_[material_index[i]].wave_speed() + std::sqrt(v2), a2};
       },
-      Real(0));
+      {0, 0});
   const Real inverse =
       std::max(fastest_signal / (ts.cfl * h), std::sqrt(std::sqrt(largest_a2) / h) / ts.force);
   if (inverse == 0) return std::numeric_limits<Real>::infinity();
@@ -191,15 +183,17 @@ void Simulation<D>::step() {
     throw NumericalFault(msg.str());
   }
   evaluate_rates(dt);
-  correct(dt);
+  const SumAndMax health = correct(dt);
   time_ += dt;
   last_dt_ = dt;
   ++steps_;
   if (effects_.has(Effect::stress_boundary)) reset_stress_boundaries();
   if (effects_.has(Effect::failure)) mark_failures();
   auto scope = timer_.measure(Phase::checks);
-  check_finite();
-  check_motion(dt);
+  // The corrector's pass found any fault; the slow scans only name the particle.
+  if (!(health.sum == 0)) check_finite();
+  const Real limit = parameters_.checks.max_move * kernel_.h();
+  if (health.max > limit * limit) check_motion(dt);
   const auto& checks = parameters_.checks;
   if (checks.overlap_fraction > 0 && steps_ % checks.overlap_every == 0) check_overlap();
 }
@@ -468,8 +462,11 @@ void Simulation<D>::finish_rates(Real dt) {
   });
 }
 
+// Reports on the step for its checks from the same pass, so that they cost no pass of their
+// own: sum is the sum of x - x over every value written (0 when all are finite, NaN
+// otherwise, as in all_finite), max the largest squared displacement |v_half dt|^2.
 template <int D>
-void Simulation<D>::correct(Real dt) {
+SumAndMax Simulation<D>::correct(Real dt) {
   auto scope = timer_.measure(Phase::update);
   constexpr int ND = component_count(FieldShape::deviatoric, D);
   const HeldAxes held = held_axes();
@@ -487,17 +484,28 @@ void Simulation<D>::correct(Real dt) {
   const bool energy = effects_.has(Effect::energy);
   Real* e = energy ? store_.real(Field::energy).data() : nullptr;
   const Real* de = energy ? store_.real(Field::energy_rate).data() : nullptr;
-  for_each_particle(store_.size(), [&](Index i) {
+  return sum_and_max_over_particles(store_.size(), [&](Index i) {
     const Index mask = held(i);
-    for (int d = 0; d < D; ++d)
+    Real written = 0, v2 = 0;
+    for (int d = 0; d < D; ++d) {
       if (!((mask >> d) & 1)) {
         x[d][i] += dt * vh[d][i];
         v[d][i] += dt * a[d][i];
       }
+      written += (x[d][i] - x[d][i]) + (v[d][i] - v[d][i]);
+      v2 += vh[d][i] * vh[d][i];
+    }
     rho[i] += dt * drho[i];
-    for (int k = 0; k < ND; ++k)
+    written += rho[i] - rho[i];
+    for (int k = 0; k < ND; ++k) {
       tau[k][i] += dt * dtau[k][i];
-    if (energy) e[i] += dt * de[i];
+      written += tau[k][i] - tau[k][i];
+    }
+    if (energy) {
+      e[i] += dt * de[i];
+      written += e[i] - e[i];
+    }
+    return SumAndMax{written, v2 * dt * dt};
   });
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/core/box.hpp"
+#include "engine/core/parallel.hpp"
 #include "engine/core/phase_timer.hpp"
 #include "engine/cracks/crack_filter.hpp"
 #include "engine/failure/failure_criterion.hpp"
@@ -97,7 +98,8 @@ class Simulation {
   template <class PairFn>
   std::size_t pairs_with(PairFn&& fn);
   void finish_rates(Real dt);
-  void correct(Real dt);
+  SumAndMax correct(Real dt);
+  // The scans that name the faulty particle, run when the corrector's report shows a fault.
   void check_finite() const;
   void check_motion(Real dt) const;
   void check_overlap();

@@ -146,3 +146,17 @@ TEST_CASE("the overlap check counts only particles that still interact", "[physi
   CHECK_THROWS_WITH(step_with(Coupling::pairwise, 1, 1), Catch::Contains("overlap"));
   CHECK_NOTHROW(step_with(Coupling::pairwise, 0, 1));
 }
+
+TEST_CASE("a non-finite value stops the step with the particle and the field named",
+          "[physics][fault]") {
+  // One particle's stress made NaN: the corrector's report of the step flags it, and the scan
+  // that follows names the first non-finite value it finds (the particle itself or a neighbour
+  // whose velocity took the NaN from the pair sums).
+  PhysicsParameters<2> p;
+  p.dx = 0.01;
+  Simulation<2> sim(test::square(6, 0.01), {test::soft_solid()}, {}, p);
+  sim.step();  // a clean step passes
+  sim.particles().real(Field::deviatoric_stress, 2)[14] = std::numeric_limits<Real>::quiet_NaN();
+  CHECK_THROWS_WITH(sim.step(), Catch::Matches("step 2: particle [0-9]+: [a-z_]+ component [0-9] "
+                                               "is -?nan"));
+}

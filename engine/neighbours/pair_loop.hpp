@@ -22,6 +22,7 @@
 #include "engine/neighbours/cell_grid.hpp"
 #include "engine/neighbours/colouring.hpp"
 #include "engine/neighbours/pair_functor.hpp"
+#include "engine/neighbours/within_support.hpp"
 #include "engine/particles/views.hpp"
 
 namespace iksph {
@@ -144,8 +145,7 @@ struct BatchRoom {
 };
 
 // The pairs of all particles of cell a within the support go into one batch, with the offset
-// of each particle's first. (Writing every candidate and keeping it without a branch measured
-// about 4 % slower: the distance test predicts well on a lattice.)
+// of each particle's first.
 template <int D>
 inline void gather_batch(const CellGrid<D>& grid, const PositionView<D>& pos,
                          const SourceRanges<D>& s, Real r2max, BatchRoom<D>& room) {
@@ -162,23 +162,15 @@ inline void gather_batch(const CellGrid<D>& grid, const PositionView<D>& pos,
     room.first[k_i] = n;
     // Room for all of i's candidates; grown by the particle, not by the whole cell's bound,
     // which a cell crowded by clamped particles would make huge.
-    if (room.batch.room() < n + candidates) {
-      room.batch.make_room(n + candidates);
+    if (room.batch.room() < n + candidates + kWithinSupportSlack) {
+      room.batch.make_room(n + candidates + kWithinSupportSlack);
       partner = room.batch.partner.data();
       r2_out = room.batch.r2.data();
     }
     const Vec<D> xi = pos[i];
     for (int k = 0; k < s.count; ++k) {
       const Index j_begin = (k == 0 && s.first_is_own) ? i + 1 : s.ranges[k].begin;
-      for (Index j = j_begin; j < s.ranges[k].end; ++j) {
-        const Vec<D> xij = xi - pos[j];
-        const Real r2 = xij.squaredNorm();
-        if (r2 < r2max) {
-          partner[n] = j;
-          r2_out[n] = r2;
-          ++n;
-        }
-      }
+      n = append_within(pos, xi, j_begin, s.ranges[k].end, r2max, partner, r2_out, n);
     }
   }
   room.first[count] = n;

@@ -71,8 +71,10 @@ void assign_parts(ParticleStore<D>& store, const Scene& scene) {
     }
     regions.push_back(r);
   }
-  const auto taken = assign_excavation_parts<D>(
-      store, regions, scene.spacing, KillingParameters{scene.search_spacing, scene.search_radius});
+  const auto taken =
+      assign_excavation_parts<D>(store, regions, scene.spacing,
+                                 KillingParameters{static_cast<Real>(scene.search_spacing),
+                                                   static_cast<Real>(scene.search_radius)});
   for (std::size_t k = 0; k < taken.size(); ++k)
     if (taken[k] == 0)
       throw InputError(

@@ -137,3 +137,40 @@ TEMPLATE_TEST_CASE_SIG("each pair is visited exactly once", "[neighbours][pairs]
   for (Index i = 0; i < store.size(); ++i)
     REQUIRE(neighbours[i] == visits_by_i[i] + visits_by_j[i]);
 }
+
+TEST_CASE("the vector distance test keeps what the scalar one keeps, in order, to the bit",
+          "[neighbours][pairs]") {
+  // Particles on a half-spacing lattice, jittered or not, so that some distances equal the
+  // radius exactly (a tie the strict test must refuse in both forms); every range length from
+  // 0 to 40 and every start, so every masked tail of the eight-wide form is met.
+  for (const Real jitter : {0.0, 0.3}) {
+    ParticleStore<2> store = test::lattice<2>(12, 0.5, jitter, 5);
+    const PositionView<2> pos(store);
+    const Real r2max = 1.0;  // radius 1: the lattice neighbours two spacings away tie
+    for (Index i = 0; i < store.size(); i += 7)
+      for (Index begin = 0; begin < 60; begin += 3)
+        for (Index length = 0; length <= 40 && begin + length <= store.size(); ++length) {
+          const Index end = begin + length, offset = 5;  // kept entries go after 5 others
+          const Index room = offset + length + kWithinSupportSlack;
+          const Index guard = 16;
+          std::vector<Index> partner_s(room + guard, -7), partner_v(room + guard, -7);
+          std::vector<Real> r2_s(room + guard, -7), r2_v(room + guard, -7);
+          const Vec<2> xi = pos[i];
+          const Index n_s = append_within_scalar<2>(pos, xi, begin, end, r2max, partner_s.data(),
+                                                    r2_s.data(), offset);
+          const Index n_v =
+              append_within<2>(pos, xi, begin, end, r2max, partner_v.data(), r2_v.data(), offset);
+          REQUIRE(n_v == n_s);
+          for (Index k = offset; k < n_s; ++k) {
+            REQUIRE(partner_v[k] == partner_s[k]);
+            REQUIRE(r2_v[k] == r2_s[k]);  // bit for bit
+          }
+          for (Index k = 0; k < offset; ++k)  // what was there before is kept
+            REQUIRE(partner_v[k] == -7);
+          for (Index k = room; k < room + guard; ++k)  // nothing written past the slack
+            REQUIRE((partner_v[k] == -7 && r2_v[k] == -7));
+        }
+  }
+  if (!IKSPH_WITHIN_SUPPORT_AVX512)
+    WARN("this build has no AVX-512: the scalar form was compared with itself");
+}

@@ -1,0 +1,87 @@
+// The distance test of the batched traversal (pair_loop.hpp): of a range of candidates j,
+// keep those within the support of particle i, in order. About three candidates are tested
+// for each pair kept, so this loop is a sixth of the pair phase when done one candidate at a
+// time; with AVX-512 (2D, double) it tests eight at once and packs the kept ones with one
+// compress instruction per array (perf/RESULTS.md). Both forms compute r^2 as dx^2 + dy^2
+// (two products, one sum, no fused multiply-add) and keep the same candidates in the same
+// order, so the results are the same to the bit (tests/unit/neighbours/test_pair_loop.cpp).
+#pragma once
+
+#include <type_traits>
+
+#include "engine/core/types.hpp"
+#include "engine/particles/views.hpp"
+
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#define IKSPH_WITHIN_SUPPORT_AVX512 1
+#else
+#define IKSPH_WITHIN_SUPPORT_AVX512 0
+#endif
+
+namespace iksph {
+
+// How many entries past the kept ones append_within may write (whole vector stores): the
+// caller's arrays need this much room beyond count + (j_end - j_begin).
+inline constexpr Index kWithinSupportSlack = 8;
+
+// Appends each j of [j_begin, j_end) with |x_i - x_j|^2 < r2max to partner and r2 from
+// position `count` on; returns the new count.
+template <int D>
+Index append_within_scalar(const PositionView<D>& pos, const Vec<D>& xi, Index j_begin, Index j_end,
+                           Real r2max, Index* __restrict partner, Real* __restrict r2_out,
+                           Index count) {
+  for (Index j = j_begin; j < j_end; ++j) {
+    const Vec<D> xij = xi - pos[j];
+    const Real r2 = xij.squaredNorm();
+    if (r2 < r2max) {
+      partner[count] = j;
+      r2_out[count] = r2;
+      ++count;
+    }
+  }
+  return count;
+}
+
+#if IKSPH_WITHIN_SUPPORT_AVX512
+// The same for 2D in double, eight candidates at a time; the tail is masked.
+inline Index append_within_avx512(const PositionView<2>& pos, const Vec<2>& xi, Index j_begin,
+                                  Index j_end, double r2max, Index* __restrict partner,
+                                  double* __restrict r2_out, Index count) {
+  const __m512d x0 = _mm512_set1_pd(xi[0]), y0 = _mm512_set1_pd(xi[1]);
+  const __m512d limit = _mm512_set1_pd(r2max);
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  for (Index j = j_begin; j < j_end; j += 8) {
+    const Index left = j_end - j;
+    const __mmask8 valid = left >= 8 ? __mmask8(0xff) : __mmask8((1u << left) - 1);
+    const __m512d dx = _mm512_sub_pd(x0, _mm512_maskz_loadu_pd(valid, pos.x[0] + j));
+    const __m512d dy = _mm512_sub_pd(y0, _mm512_maskz_loadu_pd(valid, pos.x[1] + j));
+    // dx^2 + dy^2 as the scalar form rounds it: each product rounded, then the sum (the
+    // rounding forms are never contracted into a fused multiply-add; the zero-masked ones
+    // because GCC 12 warns of the undefined inputs of the others).
+    constexpr int nearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+    const __m512d r2 =
+        _mm512_maskz_add_round_pd(valid, _mm512_maskz_mul_round_pd(valid, dx, dx, nearest),
+                                  _mm512_maskz_mul_round_pd(valid, dy, dy, nearest), nearest);
+    const __mmask8 keep = _mm512_mask_cmp_pd_mask(valid, r2, limit, _CMP_LT_OQ);
+    const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(j), lanes);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(partner + count),
+                        _mm256_maskz_compress_epi32(keep, index));
+    _mm512_storeu_pd(r2_out + count, _mm512_maskz_compress_pd(keep, r2));
+    count += _mm_popcnt_u32(keep);
+  }
+  return count;
+}
+#endif
+
+template <int D>
+Index append_within(const PositionView<D>& pos, const Vec<D>& xi, Index j_begin, Index j_end,
+                    Real r2max, Index* __restrict partner, Real* __restrict r2_out, Index count) {
+#if IKSPH_WITHIN_SUPPORT_AVX512
+  if constexpr (D == 2 && std::is_same_v<Real, double>)
+    return append_within_avx512(pos, xi, j_begin, j_end, r2max, partner, r2_out, count);
+#endif
+  return append_within_scalar<D>(pos, xi, j_begin, j_end, r2max, partner, r2_out, count);
+}
+
+}  // namespace iksph

@@ -16,27 +16,39 @@ void for_each_particle(Index n, Fn&& fn) {
     fn(i);
 }
 
-// Max over particles of value(i); deterministic (max is order-independent).
+// The same, for a body the compiler is to run in vector lanes, several particles at once
+// (branches become selects): fn(i) must read and write particle i's data only. Flattened,
+// because a body left as a call cannot be vectorised.
 template <class Fn>
-Real max_over_particles(Index n, Fn&& value, Real start) {
+[[gnu::flatten]] void for_each_particle_simd(Index n, Fn&& fn) {
+#pragma omp parallel for simd schedule(static)
+  for (Index i = 0; i < n; ++i)
+    fn(i);
+}
+
+// Max over particles of value(i); deterministic (max is order-independent).
+// In vector lanes, as for_each_particle_simd.
+template <class Fn>
+[[gnu::flatten]] Real max_over_particles(Index n, Fn&& value, Real start) {
   Real result = start;
-#pragma omp parallel for schedule(static) reduction(max : result)
+#pragma omp parallel for simd schedule(static) reduction(max : result)
   for (Index i = 0; i < n; ++i) {
     const Real v = value(i);
-    if (v > result) result = v;
+    result = v > result ? v : result;
   }
   return result;
 }
 
 // Two maxima over particles in one pass: values(i) returns particle i's pair.
 template <class Fn>
-std::array<Real, 2> two_maxima_over_particles(Index n, Fn&& values, std::array<Real, 2> start) {
+[[gnu::flatten]] std::array<Real, 2> two_maxima_over_particles(Index n, Fn&& values,
+                                                               std::array<Real, 2> start) {
   Real first = start[0], second = start[1];
-#pragma omp parallel for schedule(static) reduction(max : first, second)
+#pragma omp parallel for simd schedule(static) reduction(max : first, second)
   for (Index i = 0; i < n; ++i) {
     const std::array<Real, 2> v = values(i);
-    if (v[0] > first) first = v[0];
-    if (v[1] > second) second = v[1];
+    first = v[0] > first ? v[0] : first;
+    second = v[1] > second ? v[1] : second;
   }
   return {first, second};
 }
@@ -49,22 +61,23 @@ struct SumAndMax {
 };
 
 template <class Fn>
-SumAndMax sum_and_max_over_particles(Index n, Fn&& fn) {
+[[gnu::flatten]] SumAndMax sum_and_max_over_particles(Index n, Fn&& fn) {
   Real sum = 0, max = 0;
-#pragma omp parallel for schedule(static) reduction(+ : sum) reduction(max : max)
+#pragma omp parallel for simd schedule(static) reduction(+ : sum) reduction(max : max)
   for (Index i = 0; i < n; ++i) {
     const SumAndMax r = fn(i);
     sum += r.sum;
-    if (r.max > max) max = r.max;
+    max = r.max > max ? r.max : max;
   }
   return {sum, max};
 }
 
-// How many particles satisfy the predicate (which may also write particle i's own data).
+// How many particles satisfy the predicate (which may also write particle i's own data); in
+// vector lanes, as for_each_particle_simd.
 template <class Fn>
-Index count_particles(Index n, Fn&& predicate) {
+[[gnu::flatten]] Index count_particles(Index n, Fn&& predicate) {
   Index count = 0;
-#pragma omp parallel for schedule(static) reduction(+ : count)
+#pragma omp parallel for simd schedule(static) reduction(+ : count)
   for (Index i = 0; i < n; ++i)
     count += predicate(i) ? 1 : 0;
   return count;

@@ -230,7 +230,7 @@ void Simulation<D>::sort_by_predicted_positions(Real dt) {
       x[d] = store_.real(Field::position, d).data();
       v[d] = store_.real(Field::velocity, d).data();
     }
-    for_each_particle(store_.size(), [&](Index i) {
+    for_each_particle_simd(store_.size(), [&](Index i) {
       const Index mask = held(i);
       for (int d = 0; d < D; ++d)
         predicted[d][i] = x[d][i] + ((mask >> d) & 1 ? 0 : Real(0.5) * dt * v[d][i]);
@@ -280,7 +280,7 @@ void Simulation<D>::predict_mid_step(Real dt) {
   const auto mass = store_.real(Field::mass);
   volume_.resize(store_.size());
 
-  for_each_particle(store_.size(), [&](Index i) {
+  for_each_particle_simd(store_.size(), [&](Index i) {
     const Index mask = held(i);
     for (int d = 0; d < D; ++d) {
       const bool fixed = (mask >> d) & 1;
@@ -433,7 +433,7 @@ void Simulation<D>::finish_rates(Real dt) {
   auto drho = store_.real(Field::density_rate);
   Real* de = effects_.has(Effect::energy) ? store_.real(Field::energy_rate).data() : nullptr;
 
-  for_each_particle(store_.size(), [&](Index i) {
+  for_each_particle_simd(store_.size(), [&](Index i) {
     // Under the paper coupling every rate of i carries eta_i (the source's eq. 12): the pair
     // sums took it out, it comes in here; a failed particle has no rate at all.
     const Real own = paper ? eta[i] : 1;
@@ -488,10 +488,9 @@ SumAndMax Simulation<D>::correct(Real dt) {
     const Index mask = held(i);
     Real written = 0, v2 = 0;
     for (int d = 0; d < D; ++d) {
-      if (!((mask >> d) & 1)) {
-        x[d][i] += dt * vh[d][i];
-        v[d][i] += dt * a[d][i];
-      }
+      const bool moves = !((mask >> d) & 1);
+      x[d][i] = moves ? x[d][i] + dt * vh[d][i] : x[d][i];
+      v[d][i] = moves ? v[d][i] + dt * a[d][i] : v[d][i];
       written += (x[d][i] - x[d][i]) + (v[d][i] - v[d][i]);
       v2 += vh[d][i] * vh[d][i];
     }

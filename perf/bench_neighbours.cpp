@@ -177,11 +177,16 @@ void BM_pairs_atomic(benchmark::State& state) {
   auto fn = fx.template functor<DensityAndForceAtomic<D>>();
   auto acc = as_accumulating(fn);
   const PositionView<D> pos(fx.store);
+  const detail::AsBatched<D, decltype(acc)> batched{acc};
   for (auto _ : state) {
     // Every base cell at once, no colours: concurrent writes need atomics.
-#pragma omp parallel for schedule(dynamic, 8)
-    for (Index cell = 0; cell < fx.grid.cell_count(); ++cell) {
-      detail::pairs_of_base(fx.grid, pos, fx.grid.cell_coords(cell), kRadius * kRadius, acc);
+#pragma omp parallel
+    {
+      detail::BatchRoom<D> room;
+#pragma omp for schedule(dynamic, 8)
+      for (Index cell = 0; cell < fx.grid.cell_count(); ++cell)
+        detail::batched_pairs_of_base(fx.grid, pos, fx.grid.cell_coords(cell), kRadius * kRadius,
+                                      batched, room);
     }
   }
   report_pairs<D>(state, pairs);
@@ -195,10 +200,12 @@ void BM_pairs_serial(benchmark::State& state) {
   auto fn = fx.template functor<DensityAndForce<D>>();
   auto acc = as_accumulating(fn);
   const PositionView<D> pos(fx.store);
+  const detail::AsBatched<D, decltype(acc)> batched{acc};
+  detail::BatchRoom<D> room;
   for (auto _ : state) {
-    for (Index cell = 0; cell < fx.grid.cell_count(); ++cell) {
-      detail::pairs_of_base(fx.grid, pos, fx.grid.cell_coords(cell), kRadius * kRadius, acc);
-    }
+    for (Index cell = 0; cell < fx.grid.cell_count(); ++cell)
+      detail::batched_pairs_of_base(fx.grid, pos, fx.grid.cell_coords(cell), kRadius * kRadius,
+                                    batched, room);
   }
   report_pairs<D>(state, pairs);
 }

@@ -9,8 +9,10 @@
 // The order in which a particle receives its pair contributions is fixed by parity, slab,
 // base cell and position in the cells, never by the thread schedule: results are
 // bit-identical for any thread count.
-// A batched functor (pair_functor.hpp) gets the same pairs in the same order, a cell's worth
-// at a time, after its prepare() has worked out per-pair values for the whole batch.
+// Every functor goes through one traversal: the pairs of a cell's particles are gathered
+// first, a cell's worth at a time, and a batched functor (pair_functor.hpp) works out
+// per-pair values for the whole batch in its prepare() before it takes the pairs; any other
+// functor takes them as they are.
 //
 // for_each_neighbour visits every ordered pair (i, j), i != j, and fn writes particle i only.
 // Both return the number of times they called fn.
@@ -63,25 +65,6 @@ struct ParticleRange {
   Index begin, end;
 };
 
-// The partners of i among [j_begin, j_end). Two ways to do without the branch measured slower
-// on the pit (perf/RESULTS.md): picking the partners first, and running the pair body over
-// the whole range in vector lanes.
-template <int D, class PairFn>
-inline std::size_t pairs_in_range(const PositionView<D>& pos, Index i, const Vec<D>& xi,
-                                  Index j_begin, Index j_end, Real r2max, typename PairFn::Own& own,
-                                  PairFn& fn) {
-  std::size_t calls = 0;
-  for (Index j = j_begin; j < j_end; ++j) {
-    const Vec<D> xij = xi - pos[j];
-    const Real r2 = xij.squaredNorm();
-    if (r2 < r2max) {
-      fn(own, i, j, xij, r2);
-      ++calls;
-    }
-  }
-  return calls;
-}
-
 // The partner ranges of the particles of the source's cell a at a base, one per group; none
 // when cell a is outside the grid or empty.
 template <int D>
@@ -114,27 +97,6 @@ inline SourceRanges<D> source_ranges(const CellGrid<D>& grid, const IVec<D>& bas
   // Only the first group can start at cell a itself (t == s == 0).
   out.first_is_own = source.groups[0].first_corner == source.corner;
   return out;
-}
-
-template <int D, class PairFn>
-inline std::size_t pairs_of_base(const CellGrid<D>& grid, const PositionView<D>& pos,
-                                 const IVec<D>& base, Real r2max, PairFn& fn) {
-  std::size_t calls = 0;
-  for (const auto& source : BaseStencil<D>::sources) {
-    if (source.group_count == 0) break;  // the sources in use come first
-    const SourceRanges<D> s = source_ranges(grid, base, source);
-    if (s.count == 0) continue;
-    for (Index i = grid.begin(s.a); i < grid.end(s.a); ++i) {
-      const Vec<D> xi = pos[i];
-      auto own = fn.own(i);
-      for (int k = 0; k < s.count; ++k) {
-        const Index j_begin = (k == 0 && s.first_is_own) ? i + 1 : s.ranges[k].begin;
-        calls += pairs_in_range(pos, i, xi, j_begin, s.ranges[k].end, r2max, own, fn);
-      }
-      fn.flush(own, i);
-    }
-  }
-  return calls;
 }
 
 // Thread-private room of the batched traversal.
@@ -208,6 +170,18 @@ inline std::size_t batched_pairs_of_base(const CellGrid<D>& grid, const Position
   return calls;
 }
 
+// An accumulating functor without prepare() taken through the batched traversal: the same
+// pairs in the same order, with the gathering's vector distance test for it too.
+template <int D, class PairFn>
+struct AsBatched {
+  PairFn& fn;
+  using Own = typename PairFn::Own;
+  Own own(Index i) const { return fn.own(i); }
+  void flush(Own& o, Index i) const { fn.flush(o, i); }
+  void prepare(PairBatch<D>&) const {}
+  void operator()(Own& o, Index i, const BatchedPair<D>& p) const { fn(o, i, p.j, p.xij, p.r2); }
+};
+
 // Runs base_fn(base) for every base cell, slab by slab, the slabs of one parity in parallel.
 // Static blocks of slabs, not dynamic chunks: neighbouring chunks on different threads write
 // adjacent cells, whose particles share cache lines (dynamic(8) over C08 colours ran slower
@@ -235,27 +209,25 @@ std::size_t for_each_pair(const CellGrid<D>& grid, const PositionView<D>& pos, R
                           PairFn&& fn) {
   const Real r2max = radius * radius;
   const IVec<D> dims = grid.dims();
-  std::size_t calls = 0;
-  if constexpr (BatchedPairFn<std::decay_t<PairFn>, D>) {
+  const auto traverse = [&](auto& batched_fn) {
+    std::size_t calls = 0;
 #pragma omp parallel reduction(+ : calls)
     {
       detail::BatchRoom<D> room;
       auto base_fn = [&](const IVec<D>& base) {
-        calls += detail::batched_pairs_of_base(grid, pos, base, r2max, fn, room);
+        calls += detail::batched_pairs_of_base(grid, pos, base, r2max, batched_fn, room);
       };
       detail::for_each_base_by_slabs(dims, base_fn);
     }
+    return calls;
+  };
+  if constexpr (BatchedPairFn<std::decay_t<PairFn>, D>) {
+    return traverse(fn);
   } else {
     decltype(auto) acc = as_accumulating(fn);
-#pragma omp parallel reduction(+ : calls)
-    {
-      auto base_fn = [&](const IVec<D>& base) {
-        calls += detail::pairs_of_base(grid, pos, base, r2max, acc);
-      };
-      detail::for_each_base_by_slabs(dims, base_fn);
-    }
+    detail::AsBatched<D, std::remove_reference_t<decltype(acc)>> batched{acc};
+    return traverse(batched);
   }
-  return calls;
 }
 
 template <int D, class PairFn>

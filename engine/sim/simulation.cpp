@@ -182,8 +182,16 @@ void Simulation<D>::step() {
         << first_dt_ << " s); accelerations or velocities have grown without bound";
     throw NumericalFault(msg.str());
   }
-  evaluate_rates(dt);
-  const SumAndMax health = correct(dt);
+  sum_pair_rates(dt);
+  const SumAndMax health = [&] {
+    auto scope = timer_.measure(Phase::update);
+    // The rates' finish and the corrector in one pass: the rates are used while in cache.
+    return sum_and_max_over_particles(
+        store_.size(), [finish = rate_finisher(dt), correct = corrector(dt)](Index i) {
+          finish(i);
+          return correct(i);
+        });
+  }();
   time_ += dt;
   last_dt_ = dt;
   ++steps_;
@@ -200,17 +208,20 @@ void Simulation<D>::step() {
 
 template <int D>
 void Simulation<D>::evaluate_rates(Real dt) {
+  sum_pair_rates(dt);
+  auto scope = timer_.measure(Phase::update);
+  finish_rates(dt);
+}
+
+template <int D>
+void Simulation<D>::sum_pair_rates(Real dt) {
   sort_by_predicted_positions(dt);
   {
     auto scope = timer_.measure(Phase::update);
     predict_mid_step(dt);
   }
-  {
-    auto scope = timer_.measure(Phase::pairs);
-    accumulate_pair_terms();
-  }
-  auto scope = timer_.measure(Phase::update);
-  finish_rates(dt);
+  auto scope = timer_.measure(Phase::pairs);
+  accumulate_pair_terms();
 }
 
 // The pair loop runs on the mid-step positions, so the cells are built from them: the
@@ -401,9 +412,15 @@ void Simulation<D>::compute_inverse_moments() {
   for_each_particle(store_.size(), [&](Index i) { invert_moment<D>(moment, i); });
 }
 
-// Body forces, damping and the Jaumann stress rate: per particle, after the pair sums.
 template <int D>
 void Simulation<D>::finish_rates(Real dt) {
+  for_each_particle_simd(store_.size(), rate_finisher(dt));
+}
+
+// Body forces, damping and the Jaumann stress rate of particle i, after the pair sums: a
+// function of i, which finish_rates runs alone and a step with its corrector in one pass.
+template <int D>
+auto Simulation<D>::rate_finisher(Real dt) {
   const auto material_index = store_.integer(Field::material);
   constexpr int ND = component_count(FieldShape::deviatoric, D);
   const HeldAxes held = held_axes();
@@ -433,7 +450,7 @@ void Simulation<D>::finish_rates(Real dt) {
   auto drho = store_.real(Field::density_rate);
   Real* de = effects_.has(Effect::energy) ? store_.real(Field::energy_rate).data() : nullptr;
 
-  for_each_particle_simd(store_.size(), [&](Index i) {
+  return [=, this](Index i) {
     // Under the paper coupling every rate of i carries eta_i (the source's eq. 12): the pair
     // sums took it out, it comes in here; a failed particle has no rate at all.
     const Real own = paper ? eta[i] : 1;
@@ -459,15 +476,15 @@ void Simulation<D>::finish_rates(Real dt) {
     jaumann_stress_rate<D>(l, t, models_[material_index[i]].shear_modulus(), out);
     for (int k = 0; k < ND; ++k)
       dtau[k][i] = own * out[k];
-  });
+  };
 }
 
-// Reports on the step for its checks from the same pass, so that they cost no pass of their
-// own: sum is the sum of x - x over every value written (0 when all are finite, NaN
-// otherwise, as in all_finite), max the largest squared displacement |v_half dt|^2.
+// The corrector of particle i, as a function of i. It reports on the step for its checks
+// from the same pass, so that they cost no pass of their own: sum is the sum of x - x over
+// every value written (0 when all are finite, NaN otherwise, as in all_finite), max the
+// largest squared displacement |v_half dt|^2.
 template <int D>
-SumAndMax Simulation<D>::correct(Real dt) {
-  auto scope = timer_.measure(Phase::update);
+auto Simulation<D>::corrector(Real dt) {
   constexpr int ND = component_count(FieldShape::deviatoric, D);
   const HeldAxes held = held_axes();
   auto x = vector_field(store_, Field::position);
@@ -484,7 +501,7 @@ SumAndMax Simulation<D>::correct(Real dt) {
   const bool energy = effects_.has(Effect::energy);
   Real* e = energy ? store_.real(Field::energy).data() : nullptr;
   const Real* de = energy ? store_.real(Field::energy_rate).data() : nullptr;
-  return sum_and_max_over_particles(store_.size(), [&](Index i) {
+  return [=](Index i) {
     const Index mask = held(i);
     Real written = 0, v2 = 0;
     for (int d = 0; d < D; ++d) {
@@ -505,7 +522,7 @@ SumAndMax Simulation<D>::correct(Real dt) {
       written += e[i] - e[i];
     }
     return SumAndMax{written, v2 * dt * dt};
-  });
+  };
 }
 
 // Stress particles take part in the sums and move like solids, but after every step their

@@ -88,7 +88,9 @@ class Simulation {
  private:
   HeldAxes held_axes() const;
   void enable_fields();
+  // The rates of the state dt / 2 ahead: sum_pair_rates' pair sums, then finish_rates.
   void evaluate_rates(Real dt);
+  void sum_pair_rates(Real dt);
   void sort_by_predicted_positions(Real dt);
   void predict_mid_step(Real dt);
   void accumulate_pair_terms();
@@ -98,7 +100,8 @@ class Simulation {
   template <class PairFn>
   std::size_t pairs_with(PairFn&& fn);
   void finish_rates(Real dt);
-  SumAndMax correct(Real dt);
+  auto rate_finisher(Real dt);
+  auto corrector(Real dt);
   // The scans that name the faulty particle, run when the corrector's report shows a fault.
   void check_finite() const;
   void check_motion(Real dt) const;

@@ -55,21 +55,22 @@ template <class Fn>
 
 // A per-particle pass that also reports on what it did: a sum and a maximum over particles.
 // The sum's order depends on the thread count, so it suits sums that order cannot change,
-// such as all_finite's zeros and NaN.
+// such as all_finite's zeros and NaN; the maximum starts at 0, for values that are not
+// negative.
 struct SumAndMax {
   Real sum = 0, max = 0;
 };
 
 template <class Fn>
 [[gnu::flatten]] SumAndMax sum_and_max_over_particles(Index n, Fn&& fn) {
-  Real sum = 0, max = 0;
-#pragma omp parallel for simd schedule(static) reduction(+ : sum) reduction(max : max)
+  Real sum = 0, largest = 0;
+#pragma omp parallel for simd schedule(static) reduction(+ : sum) reduction(max : largest)
   for (Index i = 0; i < n; ++i) {
     const SumAndMax r = fn(i);
     sum += r.sum;
-    max = r.max > max ? r.max : max;
+    largest = r.max > largest ? r.max : largest;
   }
-  return {sum, max};
+  return {sum, largest};
 }
 
 // How many particles satisfy the predicate (which may also write particle i's own data); in

@@ -3,9 +3,10 @@
 // `Own` while a traversal runs over i's partners, so that share stays in registers instead of
 // going to memory once per pair:
 //   Own own(i);  fn(own, i, j, x_ij, r2);  (writes j's share)  flush(own, i);
-// A batched one also has prepare(PairBatch&): the traversal first gathers the pairs of all
-// particles of a cell, the functor works out per-pair values (the kernel's square root and
-// division) for the whole batch in vector lanes, and then takes the pairs one by one:
+// for_each_pair first gathers the pairs of all particles of a cell, whatever the functor. A
+// batched one also has prepare(PairBatch&), where it works out per-pair values (the kernel's
+// square root and division) for the whole batch in vector lanes before it takes the pairs
+// one by one:
 //   prepare(batch);  Own own(i);  fn(own, i, BatchedPair{j, x_ij, r2, r, f});  flush(own, i);
 #pragma once
 
@@ -34,7 +35,7 @@ struct PairBatch {
   Index size = 0;
 
   Index room() const { return static_cast<Index>(partner.size()); }
-  // Room for `pairs` pairs at least, the first `size` kept; grows geometrically.
+  // Room for `pairs` pairs at least, what is stored kept; grows geometrically.
   void make_room(Index pairs) {
     if (room() >= pairs) return;
     const auto grown = std::max<std::size_t>(pairs, 2 * partner.size());

@@ -9,10 +9,10 @@
 // The order in which a particle receives its pair contributions is fixed by parity, slab,
 // base cell and position in the cells, never by the thread schedule: results are
 // bit-identical for any thread count.
-// Every functor goes through one traversal: the pairs of a cell's particles are gathered
-// first, a cell's worth at a time, and a batched functor (pair_functor.hpp) works out
-// per-pair values for the whole batch in its prepare() before it takes the pairs; any other
-// functor takes them as they are.
+// for_each_pair has one traversal for every functor: the pairs of a cell's particles are
+// gathered first, a cell's worth at a time, and a batched functor (pair_functor.hpp) works
+// out per-pair values for the whole batch in its prepare() before it takes the pairs; any
+// other functor takes them as they are. So no functor may move particles.
 //
 // for_each_neighbour visits every ordered pair (i, j), i != j, and fn writes particle i only.
 // Both return the number of times they called fn.
@@ -171,7 +171,8 @@ inline std::size_t batched_pairs_of_base(const CellGrid<D>& grid, const Position
 }
 
 // An accumulating functor without prepare() taken through the batched traversal: the same
-// pairs in the same order, with the gathering's vector distance test for it too.
+// pairs in the same order, with the gathering's vector distance test for it too. A cell
+// whose particles have no pair calls neither own() nor flush(): nothing to add.
 template <int D, class PairFn>
 struct AsBatched {
   PairFn& fn;

@@ -2,9 +2,13 @@
 // keep those within the support of particle i, in order. About three candidates are tested
 // for each pair kept, so this loop is a sixth of the pair phase when done one candidate at a
 // time; with AVX-512 (2D, double) it tests eight at once and packs the kept ones with one
-// compress instruction per array (perf/RESULTS.md). Both forms compute r^2 as dx^2 + dy^2
-// (two products, one sum, no fused multiply-add) and keep the same candidates in the same
-// order, so the results are the same to the bit (tests/unit/neighbours/test_pair_loop.cpp).
+// compress instruction per array into a register, stored whole (hence the slack: the
+// compress-to-memory form is microcoded and slow on AMD's cores), perf/RESULTS.md. Both
+// forms compute r^2 as dx^2 + dy^2 (two products, one sum, no fused multiply-add) and keep
+// the same candidates in the same order, so the results are the same to the bit
+// (tests/unit/neighbours/test_pair_loop.cpp). The scalar form is Eigen's squaredNorm, which
+// rounds that way when Eigen vectorises the 2-vector (one packet product, one horizontal
+// sum); without Eigen's vectorisation GCC may fuse it, so the vector form is then not used.
 #pragma once
 
 #include <type_traits>
@@ -12,7 +16,8 @@
 #include "engine/core/types.hpp"
 #include "engine/particles/views.hpp"
 
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(EIGEN_VECTORIZE) && \
+    !defined(IKSPH_SINGLE_PRECISION)
 #include <immintrin.h>
 #define IKSPH_WITHIN_SUPPORT_AVX512 1
 #else
@@ -45,6 +50,7 @@ Index append_within_scalar(const PositionView<D>& pos, const Vec<D>& xi, Index j
 
 #if IKSPH_WITHIN_SUPPORT_AVX512
 // The same for 2D in double, eight candidates at a time; the tail is masked.
+static_assert(sizeof(Index) == 4, "the index lanes are 32-bit");
 inline Index append_within_avx512(const PositionView<2>& pos, const Vec<2>& xi, Index j_begin,
                                   Index j_end, double r2max, Index* __restrict partner,
                                   double* __restrict r2_out, Index count) {

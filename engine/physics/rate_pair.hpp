@@ -108,7 +108,7 @@ struct RatePair {
     const Vec<D> g = xij * p.gradient_factor;
     // Each term is computed once, unscaled, and the two sides take it with their factor: 1, or
     // eta_i eta_j under the pairwise coupling. The paper coupling's eta_i scales every rate of
-    // i alike, so it is applied once per particle after the sums (Simulation::finish_rates).
+    // i alike, so it is applied once per particle after the sums (Simulation::rate_finisher).
     Real eta_i = 1, eta_j = 1;
     if constexpr (Terms::coupling == Coupling::pairwise) eta_i = eta_j = o.eta * d.eta[j];
     // The velocity gradient takes the plain g (corrected per particle afterwards); the

@@ -89,6 +89,7 @@ Simulation<D>::Simulation(ParticleStore<D> particles, std::vector<Material> mate
       throw InputError("particle " + std::to_string(store_.integer(Field::id)[i]) +
                        " names material " + std::to_string(mat[i]) + ", which does not exist");
   enable_fields();
+  check_finite();  // a step only watches the values it writes
   if (effects_.has(Effect::stress_boundary)) reset_stress_boundaries();
   evaluate_rates(0);  // rates of the initial state, for the first predictor
 }
@@ -168,6 +169,114 @@ Real Simulation<D>::allowed_time_step() const {
   return 1 / inverse;
 }
 
+// Body forces, damping and the Jaumann stress rate of particle i, after the pair sums: a
+// function of i, which finish_rates runs alone and a step with its corrector in one pass.
+template <int D>
+auto Simulation<D>::rate_finisher(Real dt) {
+  const auto material_index = store_.integer(Field::material);
+  constexpr int ND = component_count(FieldShape::deviatoric, D);
+  const HeldAxes held = held_axes();
+  auto a = vector_field(store_, Field::acceleration);
+  const auto vh = vector_field(store_, Field::half_velocity);
+  std::array<const Real*, D * D> grad;
+  for (int k = 0; k < D * D; ++k)
+    grad[k] = store_.real(Field::velocity_gradient, k).data();
+  std::array<Real*, ND> dtau;
+  std::array<const Real*, ND> tau;
+  for (int k = 0; k < ND; ++k) {
+    dtau[k] = store_.real(Field::deviatoric_stress_rate, k).data();
+    tau[k] = store_.real(Field::deviatoric_stress, k).data();
+  }
+  const Real* eta =
+      effects_.has(Effect::failure) ? store_.real(Field::failure_mark).data() : nullptr;
+  const bool paper = eta && parameters_.coupling == Coupling::paper;
+  const Vec<D> g = effects_.has(Effect::gravity) ? parameters_.gravity : Vec<D>::Zero();
+  const Real zeta = effects_.has(Effect::damping) ? parameters_.damping : 0;
+  const Real half = Real(0.5) * dt;
+  const bool correct_gradient = effects_.has(Effect::gradient_correction);
+  std::array<const Real*, symmetric_components<D>> moment{};
+  if (correct_gradient)
+    for (int k = 0; k < symmetric_components<D>; ++k)
+      moment[k] = store_.real(Field::gradient_moment, k).data();
+
+  auto drho = store_.real(Field::density_rate);
+  Real* de = effects_.has(Effect::energy) ? store_.real(Field::energy_rate).data() : nullptr;
+
+  return [=, this](Index i) {
+    // Under the paper coupling every rate of i carries eta_i (the source's eq. 12): the pair
+    // sums took it out, it comes in here; a failed particle has no rate at all.
+    const Real own = paper ? eta[i] : 1;
+    // (The velocity gradient is left unscaled: it only feeds the stress rate, scaled below.)
+    if (paper) {
+      drho[i] *= own;
+      if (de) de[i] *= own;
+    }
+    for (int d = 0; d < D; ++d)
+      a[d][i] = own * a[d][i] + own * (g[d] - zeta * vh[d][i]);
+    const Index mask = held(i);
+    for (int d = 0; d < D; ++d)
+      if ((mask >> d) & 1) a[d][i] = 0;
+    Mat<D> l;
+    for (int p = 0; p < D; ++p)
+      for (int q = 0; q < D; ++q)
+        l(p, q) = grad[p * D + q][i];
+    if (correct_gradient) l = corrected_gradient<D>(l, moment, i);
+    Real t[ND];
+    for (int k = 0; k < ND; ++k)
+      t[k] = tau[k][i] + half * dtau[k][i];
+    Real out[ND];
+    jaumann_stress_rate<D>(l, t, models_[material_index[i]].shear_modulus(), out);
+    for (int k = 0; k < ND; ++k)
+      dtau[k][i] = own * out[k];
+  };
+}
+
+// The corrector of particle i, as a function of i. It reports on the step for its checks
+// from the same pass, so that they cost no pass of their own: sum is the sum of x - x over
+// every value written (0 when all are finite, NaN otherwise, as in all_finite), max the
+// largest squared displacement |v_half dt|^2.
+template <int D>
+auto Simulation<D>::corrector(Real dt) {
+  constexpr int ND = component_count(FieldShape::deviatoric, D);
+  const HeldAxes held = held_axes();
+  auto x = vector_field(store_, Field::position);
+  auto v = vector_field(store_, Field::velocity);
+  const auto vh = vector_field(store_, Field::half_velocity);
+  const auto a = vector_field(store_, Field::acceleration);
+  auto rho = store_.real(Field::density);
+  const auto drho = store_.real(Field::density_rate);
+  std::array<Real*, ND> tau, dtau;
+  for (int k = 0; k < ND; ++k) {
+    tau[k] = store_.real(Field::deviatoric_stress, k).data();
+    dtau[k] = store_.real(Field::deviatoric_stress_rate, k).data();
+  }
+  const bool energy = effects_.has(Effect::energy);
+  Real* e = energy ? store_.real(Field::energy).data() : nullptr;
+  const Real* de = energy ? store_.real(Field::energy_rate).data() : nullptr;
+  return [=](Index i) {
+    const Index mask = held(i);
+    Real written = 0, v2 = 0;
+    for (int d = 0; d < D; ++d) {
+      const bool moves = !((mask >> d) & 1);
+      x[d][i] = moves ? x[d][i] + dt * vh[d][i] : x[d][i];
+      v[d][i] = moves ? v[d][i] + dt * a[d][i] : v[d][i];
+      written += (x[d][i] - x[d][i]) + (v[d][i] - v[d][i]);
+      v2 += vh[d][i] * vh[d][i];
+    }
+    rho[i] += dt * drho[i];
+    written += rho[i] - rho[i];
+    for (int k = 0; k < ND; ++k) {
+      tau[k][i] += dt * dtau[k][i];
+      written += tau[k][i] - tau[k][i];
+    }
+    if (energy) {
+      e[i] += dt * de[i];
+      written += e[i] - e[i];
+    }
+    return SumAndMax{written, v2 * dt * dt};
+  };
+}
+
 template <int D>
 void Simulation<D>::step() {
   const Real dt = [&] {
@@ -198,9 +307,10 @@ void Simulation<D>::step() {
   if (effects_.has(Effect::stress_boundary)) reset_stress_boundaries();
   if (effects_.has(Effect::failure)) mark_failures();
   auto scope = timer_.measure(Phase::checks);
-  // The corrector's pass found any fault; the slow scans only name the particle.
+  // The corrector's pass found any non-finite value it wrote and any move beyond the limit;
+  // the scans only name the particle.
   if (!(health.sum == 0)) check_finite();
-  const Real limit = parameters_.checks.max_move * kernel_.h();
+  const Real limit = max_move_distance();
   if (health.max > limit * limit) check_motion(dt);
   const auto& checks = parameters_.checks;
   if (checks.overlap_fraction > 0 && steps_ % checks.overlap_every == 0) check_overlap();
@@ -415,114 +525,6 @@ void Simulation<D>::compute_inverse_moments() {
 template <int D>
 void Simulation<D>::finish_rates(Real dt) {
   for_each_particle_simd(store_.size(), rate_finisher(dt));
-}
-
-// Body forces, damping and the Jaumann stress rate of particle i, after the pair sums: a
-// function of i, which finish_rates runs alone and a step with its corrector in one pass.
-template <int D>
-auto Simulation<D>::rate_finisher(Real dt) {
-  const auto material_index = store_.integer(Field::material);
-  constexpr int ND = component_count(FieldShape::deviatoric, D);
-  const HeldAxes held = held_axes();
-  auto a = vector_field(store_, Field::acceleration);
-  const auto vh = vector_field(store_, Field::half_velocity);
-  std::array<const Real*, D * D> grad;
-  for (int k = 0; k < D * D; ++k)
-    grad[k] = store_.real(Field::velocity_gradient, k).data();
-  std::array<Real*, ND> dtau;
-  std::array<const Real*, ND> tau;
-  for (int k = 0; k < ND; ++k) {
-    dtau[k] = store_.real(Field::deviatoric_stress_rate, k).data();
-    tau[k] = store_.real(Field::deviatoric_stress, k).data();
-  }
-  const Real* eta =
-      effects_.has(Effect::failure) ? store_.real(Field::failure_mark).data() : nullptr;
-  const bool paper = eta && parameters_.coupling == Coupling::paper;
-  const Vec<D> g = effects_.has(Effect::gravity) ? parameters_.gravity : Vec<D>::Zero();
-  const Real zeta = effects_.has(Effect::damping) ? parameters_.damping : 0;
-  const Real half = Real(0.5) * dt;
-  const bool correct_gradient = effects_.has(Effect::gradient_correction);
-  std::array<const Real*, symmetric_components<D>> moment{};
-  if (correct_gradient)
-    for (int k = 0; k < symmetric_components<D>; ++k)
-      moment[k] = store_.real(Field::gradient_moment, k).data();
-
-  auto drho = store_.real(Field::density_rate);
-  Real* de = effects_.has(Effect::energy) ? store_.real(Field::energy_rate).data() : nullptr;
-
-  return [=, this](Index i) {
-    // Under the paper coupling every rate of i carries eta_i (the source's eq. 12): the pair
-    // sums took it out, it comes in here; a failed particle has no rate at all.
-    const Real own = paper ? eta[i] : 1;
-    // (The velocity gradient is left unscaled: it only feeds the stress rate, scaled below.)
-    if (paper) {
-      drho[i] *= own;
-      if (de) de[i] *= own;
-    }
-    for (int d = 0; d < D; ++d)
-      a[d][i] = own * a[d][i] + own * (g[d] - zeta * vh[d][i]);
-    const Index mask = held(i);
-    for (int d = 0; d < D; ++d)
-      if ((mask >> d) & 1) a[d][i] = 0;
-    Mat<D> l;
-    for (int p = 0; p < D; ++p)
-      for (int q = 0; q < D; ++q)
-        l(p, q) = grad[p * D + q][i];
-    if (correct_gradient) l = corrected_gradient<D>(l, moment, i);
-    Real t[ND];
-    for (int k = 0; k < ND; ++k)
-      t[k] = tau[k][i] + half * dtau[k][i];
-    Real out[ND];
-    jaumann_stress_rate<D>(l, t, models_[material_index[i]].shear_modulus(), out);
-    for (int k = 0; k < ND; ++k)
-      dtau[k][i] = own * out[k];
-  };
-}
-
-// The corrector of particle i, as a function of i. It reports on the step for its checks
-// from the same pass, so that they cost no pass of their own: sum is the sum of x - x over
-// every value written (0 when all are finite, NaN otherwise, as in all_finite), max the
-// largest squared displacement |v_half dt|^2.
-template <int D>
-auto Simulation<D>::corrector(Real dt) {
-  constexpr int ND = component_count(FieldShape::deviatoric, D);
-  const HeldAxes held = held_axes();
-  auto x = vector_field(store_, Field::position);
-  auto v = vector_field(store_, Field::velocity);
-  const auto vh = vector_field(store_, Field::half_velocity);
-  const auto a = vector_field(store_, Field::acceleration);
-  auto rho = store_.real(Field::density);
-  const auto drho = store_.real(Field::density_rate);
-  std::array<Real*, ND> tau, dtau;
-  for (int k = 0; k < ND; ++k) {
-    tau[k] = store_.real(Field::deviatoric_stress, k).data();
-    dtau[k] = store_.real(Field::deviatoric_stress_rate, k).data();
-  }
-  const bool energy = effects_.has(Effect::energy);
-  Real* e = energy ? store_.real(Field::energy).data() : nullptr;
-  const Real* de = energy ? store_.real(Field::energy_rate).data() : nullptr;
-  return [=](Index i) {
-    const Index mask = held(i);
-    Real written = 0, v2 = 0;
-    for (int d = 0; d < D; ++d) {
-      const bool moves = !((mask >> d) & 1);
-      x[d][i] = moves ? x[d][i] + dt * vh[d][i] : x[d][i];
-      v[d][i] = moves ? v[d][i] + dt * a[d][i] : v[d][i];
-      written += (x[d][i] - x[d][i]) + (v[d][i] - v[d][i]);
-      v2 += vh[d][i] * vh[d][i];
-    }
-    rho[i] += dt * drho[i];
-    written += rho[i] - rho[i];
-    for (int k = 0; k < ND; ++k) {
-      tau[k][i] += dt * dtau[k][i];
-      written += tau[k][i] - tau[k][i];
-    }
-    if (energy) {
-      e[i] += dt * de[i];
-      written += e[i] - e[i];
-    }
-    return SumAndMax{written, v2 * dt * dt};
-  };
 }
 
 // Stress particles take part in the sums and move like solids, but after every step their

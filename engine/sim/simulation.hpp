@@ -1,13 +1,14 @@
 // One body of particles advanced in time by the IKSPH rates: the engine's top-level object.
 // It resolves the effects once (fields, pair terms), then each step() is
-//   time step -> predictor -> cell sort -> mid-step state -> pair loop -> rates -> corrector.
+//   time step -> predictor -> cell sort -> mid-step state -> pair loop -> rates and
+//   corrector (one pass, which also reports non-finite values and too large motion) ->
+//   stress boundaries -> failure -> the checks' diagnosis, and the overlap check.
 #pragma once
 
 #include <optional>
 #include <vector>
 
 #include "engine/core/box.hpp"
-#include "engine/core/parallel.hpp"
 #include "engine/core/phase_timer.hpp"
 #include "engine/cracks/crack_filter.hpp"
 #include "engine/failure/failure_criterion.hpp"
@@ -100,11 +101,15 @@ class Simulation {
   template <class PairFn>
   std::size_t pairs_with(PairFn&& fn);
   void finish_rates(Real dt);
+  // Per-particle functions of the step (deduced types: for simulation.cpp only).
   auto rate_finisher(Real dt);
   auto corrector(Real dt);
-  // The scans that name the faulty particle, run when the corrector's report shows a fault.
+  // The scans that name the faulty particle: check_finite over every persistent field (at
+  // the start, on restore, and when the corrector's report shows a non-finite value),
+  // check_motion when it shows a move beyond max_move_distance().
   void check_finite() const;
   void check_motion(Real dt) const;
+  Real max_move_distance() const { return parameters_.checks.max_move * kernel_.h(); }
   void check_overlap();
   void mark_failures();
   void reset_stress_boundaries();

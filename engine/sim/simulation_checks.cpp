@@ -39,13 +39,13 @@ void Simulation<D>::check_motion(Real dt) const {
       v2 += vh[d][i] * vh[d][i];
     return v2 * dt * dt;
   };
-  const Real limit = parameters_.checks.max_move * kernel_.h();
-  if (max_over_particles(store_.size(), move2, Real(0)) <= limit * limit) return;
+  const Real limit = max_move_distance();
   // The first such particle in id order, so the message does not depend on the storage order.
   const auto ids = store_.integer(Field::id);
   Index worst = -1;
   for (Index i = 0; i < store_.size(); ++i)
     if (move2(i) > limit * limit && (worst < 0 || ids[i] < ids[worst])) worst = i;
+  if (worst < 0) return;
   std::ostringstream msg;
   msg << "step " << steps_ << ": particle " << ids[worst] << ": position moved "
       << std::sqrt(move2(worst)) << " m in one step, " << std::sqrt(move2(worst)) / kernel_.h()
@@ -104,6 +104,7 @@ void Simulation<D>::restore(Snapshot s) {
   if (s.particles.enabled_fields() != store_.enabled_fields())
     throw InputError("the saved state has other fields than this scene's simulation");
   store_ = std::move(s.particles);
+  check_finite();  // a step only watches the values it writes
   time_ = s.time;
   last_dt_ = s.last_dt;
   first_dt_ = s.first_dt;

@@ -1,6 +1,6 @@
-// The coloured, symmetric pair loop: bit-identical for any thread count and between its plain
-// and batched forms, equal to a serial reference to round-off, each pair exactly once, and
-// exact momentum balance.
+// The coloured, symmetric pair loop: bit-identical for any thread count and between plain
+// and batched functors, equal to a brute-force reference to round-off, each pair exactly
+// once, exact momentum balance; and its vector distance test against the scalar one.
 #include <omp.h>
 
 #include <catch2/catch.hpp>
@@ -71,7 +71,7 @@ void check_pair_loop(ParticleStore<D> store, Real radius) {
     REQUIRE(many.force_y == one.force_y);
   }
 
-  // The batched traversal visits the same pairs in the same order: the same sums to the bit.
+  // A batched functor gets the same pairs in the same order: the same sums to the bit.
   for (int threads : {1, 2, 3}) {
     INFO(threads << " threads, batched");
     const test::PairSums batched = coloured_sums(store, grid, radius, threads, true);
@@ -142,7 +142,7 @@ TEST_CASE("the vector distance test keeps what the scalar one keeps, in order, t
           "[neighbours][pairs]") {
   // Particles on a half-spacing lattice, jittered or not, so that some distances equal the
   // radius exactly (a tie the strict test must refuse in both forms); every range length from
-  // 0 to 40 and every start, so every masked tail of the eight-wide form is met.
+  // 0 to 40 from every third start, so every masked tail of the eight-wide form is met.
   for (const Real jitter : {0.0, 0.3}) {
     ParticleStore<2> store = test::lattice<2>(12, 0.5, jitter, 5);
     const PositionView<2> pos(store);

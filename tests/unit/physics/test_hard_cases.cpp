@@ -1,7 +1,9 @@
-// Hard cases: the tensile instability with and without artificial stress, and a body of two
-// materials whose stiffness differs a hundredfold.
+// Hard cases: the tensile instability with and without artificial stress, a body of two
+// materials whose stiffness differs a hundredfold, and the step's fault checks (overlapping
+// particles, a non-finite value).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "engine/core/error.hpp"

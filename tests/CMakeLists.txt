@@ -15,6 +15,7 @@ add_executable(iksph_unit_tests
   unit/physics/test_time_convergence.cpp
   unit/physics/test_hard_cases.cpp
   unit/physics/test_stress_rate.cpp
+  unit/physics/test_rate_pair_lanes.cpp
   unit/scene/test_scene_parser.cpp
   unit/failure/test_failure_criterion.cpp
   unit/failure/test_coupling.cpp

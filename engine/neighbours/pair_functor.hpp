@@ -61,6 +61,15 @@ concept BatchedPairFn = AccumulatingPairFn<Fn> &&
   fn(own, i, BatchedPair<D>{});
 };
 
+// One that tests its candidates itself, in vector lanes: for_each_pair hands it each range
+// of i's candidates as it stands in the cell-sorted arrays, without gathering the pairs first:
+//   Own own(i);  kept += fn.candidates(own, i, j_begin, j_end, r2max);  ...  flush(own, i);
+template <class Fn>
+concept CandidateRangeFn = AccumulatingPairFn<Fn> &&
+    requires(Fn& fn, typename Fn::Own& own, Index i, Real r2max) {
+  { fn.candidates(own, i, i, i, r2max) } -> std::convertible_to<std::size_t>;
+};
+
 // A plain functor seen as one that accumulates nothing.
 template <class Fn>
 struct Immediate {

@@ -170,6 +170,26 @@ inline std::size_t batched_pairs_of_base(const CellGrid<D>& grid, const Position
   return calls;
 }
 
+// The same cells and ranges for a functor that tests its candidates itself.
+template <int D, class PairFn>
+inline std::size_t candidate_ranges_of_base(const CellGrid<D>& grid, const IVec<D>& base,
+                                            Real r2max, PairFn& fn) {
+  std::size_t kept = 0;
+  for (const auto& source : BaseStencil<D>::sources) {
+    if (source.group_count == 0) break;
+    const SourceRanges<D> s = source_ranges(grid, base, source);
+    for (Index i = grid.begin(s.a); s.count > 0 && i < grid.end(s.a); ++i) {
+      auto own = fn.own(i);
+      for (int k = 0; k < s.count; ++k) {
+        const Index j_begin = (k == 0 && s.first_is_own) ? i + 1 : s.ranges[k].begin;
+        kept += fn.candidates(own, i, j_begin, s.ranges[k].end, r2max);
+      }
+      fn.flush(own, i);
+    }
+  }
+  return kept;
+}
+
 // An accumulating functor without prepare() taken through the batched traversal: the same
 // pairs in the same order, with the gathering's vector distance test for it too. A cell
 // whose particles have no pair calls neither own() nor flush(): nothing to add.
@@ -222,7 +242,17 @@ std::size_t for_each_pair(const CellGrid<D>& grid, const PositionView<D>& pos, R
     }
     return calls;
   };
-  if constexpr (BatchedPairFn<std::decay_t<PairFn>, D>) {
+  if constexpr (CandidateRangeFn<std::decay_t<PairFn>>) {
+    std::size_t kept = 0;
+#pragma omp parallel reduction(+ : kept)
+    {
+      auto base_fn = [&](const IVec<D>& base) {
+        kept += detail::candidate_ranges_of_base(grid, base, r2max, fn);
+      };
+      detail::for_each_base_by_slabs(dims, base_fn);
+    }
+    return kept;
+  } else if constexpr (BatchedPairFn<std::decay_t<PairFn>, D>) {
     return traverse(fn);
   } else {
     decltype(auto) acc = as_accumulating(fn);

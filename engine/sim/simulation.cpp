@@ -12,6 +12,7 @@
 #include "engine/physics/artificial_stress.hpp"
 #include "engine/physics/gradient_correction.hpp"
 #include "engine/physics/rate_pair.hpp"
+#include "engine/physics/rate_pair_lanes.hpp"
 #include "engine/physics/stress_rate.hpp"
 
 namespace iksph {
@@ -437,6 +438,7 @@ void Simulation<D>::accumulate_pair_terms() {
   constexpr int NS = symmetric_components<D>;
   RatePairData<D> data;
   for (int d = 0; d < D; ++d) {
+    data.x[d] = store_.real(Field::half_position, d).data();
     data.v[d] = store_.real(Field::half_velocity, d).data();
     data.acceleration[d] = store_.real(Field::acceleration, d).data();
   }
@@ -480,6 +482,17 @@ void Simulation<D>::accumulate_pair_terms() {
   with_pair_terms(effects_.has(Effect::viscosity), effects_.has(Effect::artificial_stress),
                   effects_.has(Effect::energy), coupling, effects_.has(Effect::gradient_correction),
                   [&]<class Terms>() {
+#if IKSPH_RATE_PAIR_LANES
+                    if constexpr (rate_pair_in_lanes<D, Terms>)
+                      if (cracks_.empty()) {
+                        PositionView<D> positions(store_);
+                        for (int d = 0; d < D; ++d)
+                          positions.x[d] = data.x[d];
+                        pair_evaluations_ += for_each_pair(grid_, positions, kernel_.support(),
+                                                           RatePairLanes<Terms>(data, kernel_));
+                        return;
+                      }
+#endif
                     pair_evaluations_ += pairs_with(RatePair<D, Terms>{data, kernel_});
                   });
 }

@@ -1,0 +1,142 @@
+// The pair terms in vector lanes (rate_pair_lanes.hpp) against RatePair's one pair at a time:
+// the same pairs, the same rates to round-off, for every combination of terms they cover;
+// and bit for bit the same for any thread count.
+#include <omp.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "engine/neighbours/pair_loop.hpp"
+#include "engine/physics/rate_pair_lanes.hpp"
+#include "tests/support/particle_sets.hpp"
+
+using namespace iksph;
+
+#if IKSPH_RATE_PAIR_LANES
+
+namespace {
+
+constexpr Real kDx = 0.1, kH = 1.3 * kDx;
+
+// A jittered lattice with random mid-step inputs, and room for the rates.
+struct PairInputs {
+  ParticleStore<2> store = test::lattice<2>(30, kDx, 0.3, 5);
+  CellGrid<2> grid;
+  std::vector<std::vector<Real>> inputs;  // v (2), S (3), rho, c, volume
+  std::vector<std::vector<Real>> rates;   // drho, acceleration (2), L (4), de
+
+  PairInputs() {
+    // Two coincident particles and one at almost exactly the support's radius.
+    test::add_at(store, store.position_of(17));
+    test::add_at(store, Vec<2>(store.position_of(40) + Vec<2>(2 * kH * (1 - 1e-15), 0)));
+    grid.fit(store, 2 * kH, std::nullopt);
+    grid.sort(store);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<Real> u(-1, 1);
+    const Index n = store.size();
+    inputs.assign(8, std::vector<Real>(n));
+    for (Index i = 0; i < n; ++i) {
+      for (int k = 0; k < 2; ++k)
+        inputs[k][i] = u(rng);  // v, m/s
+      for (int k = 2; k < 5; ++k)
+        inputs[k][i] = 1e3 * u(rng);             // sigma / rho^2
+      inputs[5][i] = 1000 * (1 + 0.1 * u(rng));  // rho
+      inputs[6][i] = 50 * (1 + 0.1 * u(rng));    // c
+      inputs[7][i] = 0.01 * (1 + 0.1 * u(rng));  // m / rho
+    }
+    auto mass = store.real(Field::mass);
+    for (Index i = 0; i < n; ++i)
+      mass[i] = 10 * (1 + 0.1 * u(rng));
+  }
+
+  RatePairData<2> data() {
+    rates.assign(8, std::vector<Real>(store.size(), 0));
+    RatePairData<2> d;
+    for (int k = 0; k < 2; ++k) {
+      d.x[k] = store.real(Field::position, k).data();
+      d.v[k] = inputs[k].data();
+      d.acceleration[k] = rates[1 + k].data();
+    }
+    for (int k = 0; k < 3; ++k)
+      d.specific_stress[k] = inputs[2 + k].data();
+    d.rho = inputs[5].data();
+    d.sound_speed = inputs[6].data();
+    d.volume = inputs[7].data();
+    d.mass = store.real(Field::mass).data();
+    d.drho = rates[0].data();
+    for (int k = 0; k < 4; ++k)
+      d.velocity_gradient[k] = rates[3 + k].data();
+    d.denergy = rates[7].data();
+    d.h = kH;
+    d.alpha = 1;
+    d.beta = 1;
+    return d;
+  }
+
+  template <class Fn>
+  std::size_t run(Fn&& fn, int threads) {
+    omp_set_num_threads(threads);
+    const std::size_t pairs = for_each_pair(grid, PositionView<2>(store), 2 * kH, fn);
+    omp_set_num_threads(omp_get_num_procs());
+    return pairs;
+  }
+};
+
+template <class Terms>
+void check_lanes_against_pairs() {
+  PairInputs in;
+  const CubicSpline<2> kernel(kH);
+  const std::size_t pairs = in.run(RatePair<2, Terms>{in.data(), kernel}, 1);
+  const auto reference = in.rates;
+  const std::size_t lane_pairs = in.run(RatePairLanes<Terms>(in.data(), kernel), 1);
+  REQUIRE(lane_pairs == pairs);
+  const auto lanes = in.rates;
+  for (std::size_t r = 0; r < lanes.size(); ++r) {
+    INFO("rate " << r);
+    Real scale = 0;
+    for (Real v : reference[r])
+      scale = std::max(scale, std::abs(v));
+    if (r == 7 && !Terms::energy) {
+      REQUIRE(scale == 0);
+      continue;
+    }
+    REQUIRE(scale > 0);
+    // The same ~10 terms a particle in another order (i's in eight lanes, added across at
+    // the end): round-off of a few 1e-16 of the largest term; 1e-12 of the largest rate leaves
+    // room for sums that cancel, and any wrong term shows at 1e-2 or more.
+    for (std::size_t i = 0; i < lanes[r].size(); ++i)
+      REQUIRE(std::abs(lanes[r][i] - reference[r][i]) <= 1e-12 * scale);
+  }
+  // The traversal is the same: the lanes' rounding does not depend on the thread count.
+  for (int threads : {2, 3}) {
+    in.run(RatePairLanes<Terms>(in.data(), kernel), threads);
+    REQUIRE(in.rates == lanes);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("pair terms in vector lanes equal the one-pair-at-a-time terms", "[physics][pairs]") {
+  SECTION("viscosity") {
+    check_lanes_against_pairs<PairTerms<true, false, false, Coupling::none, false>>();
+  }
+  SECTION("no viscosity") {
+    check_lanes_against_pairs<PairTerms<false, false, false, Coupling::none, false>>();
+  }
+  SECTION("viscosity and energy") {
+    check_lanes_against_pairs<PairTerms<true, false, true, Coupling::none, false>>();
+  }
+  SECTION("energy") {
+    check_lanes_against_pairs<PairTerms<false, false, true, Coupling::none, false>>();
+  }
+}
+
+#else
+
+TEST_CASE("pair terms in vector lanes equal the one-pair-at-a-time terms", "[physics][pairs]") {
+  WARN("built without AVX-512 (or in float): every scene takes RatePair, nothing to compare");
+}
+
+#endif

@@ -47,24 +47,21 @@ struct RatePairLanes {
         far_scale(-CubicSpline<2>::normalisation(kernel.h()) * inv_h * Real(0.5)),
         spread_floor(Real(0.01) * data.h * data.h) {}
 
-  // Particle i's inputs in every lane, and its sums lane by lane.
+  // Particle i's inputs in every lane, and its eight sums lane by lane.
+  static constexpr int sum_drho = 0, sum_acceleration = 1, sum_velocity_gradient = 3,
+                       sum_energy = 7;
   struct Own {
     V x[2], v[2], stress[3], rho, mass, volume, sound_speed;
-    V drho, denergy, acceleration[2], velocity_gradient[4];
+    V sum[8];
   };
 
   static V all(Real value) { return _mm512_set1_pd(value); }
-  // In a fixed order, as a tree (GCC 12 warns of _mm512_reduce_add_pd's undefined inputs).
-  static Real sum_of_lanes(V v) {
-    return ((v[0] + v[4]) + (v[2] + v[6])) + ((v[1] + v[5]) + (v[3] + v[7]));
-  }
 
   Own own(Index i) const {
     Own o;
     for (int k = 0; k < 2; ++k) {
       o.x[k] = all(d.x[k][i]);
       o.v[k] = all(d.v[k][i]);
-      o.acceleration[k] = all(0);
     }
     for (int k = 0; k < 3; ++k)
       o.stress[k] = all(d.specific_stress[k][i]);
@@ -72,19 +69,41 @@ struct RatePairLanes {
     o.mass = all(d.mass[i]);
     o.volume = all(d.volume[i]);
     o.sound_speed = all(Terms::viscosity ? d.sound_speed[i] : 0);
-    o.drho = o.denergy = all(0);
-    for (auto& g : o.velocity_gradient)
-      g = all(0);
+    for (V& s : o.sum)
+      s = all(0);
     return o;
   }
 
   void flush(const Own& o, Index i) const {
-    d.drho[i] += sum_of_lanes(o.drho);
+    alignas(64) Real total[8];
+    _mm512_store_pd(total, sums_across_lanes(o.sum));
+    d.drho[i] += total[sum_drho];
     for (int k = 0; k < 2; ++k)
-      d.acceleration[k][i] += sum_of_lanes(o.acceleration[k]);
-    if constexpr (Terms::energy) d.denergy[i] += sum_of_lanes(o.denergy);
+      d.acceleration[k][i] += total[sum_acceleration + k];
     for (int k = 0; k < 4; ++k)
-      d.velocity_gradient[k][i] += sum_of_lanes(o.velocity_gradient[k]);
+      d.velocity_gradient[k][i] += total[sum_velocity_gradient + k];
+    if constexpr (Terms::energy) d.denergy[i] += total[sum_energy];
+  }
+
+  // Lane k of the result: the sum of s[k]'s lanes, all eight at once, in a fixed order (three
+  // rounds of pairing lanes, then 128- and 256-bit halves). A tree per vector took a quarter
+  // of the pair phase's instructions.
+  static V sums_across_lanes(const V (&s)[8]) {
+    V pairs[4], quads[2];
+    for (int m = 0; m < 4; ++m)  // [a0+a1, b0+b1, a2+a3, b2+b3, ...] of a = s[2m], b = s[2m+1]
+      pairs[m] = _mm512_maskz_unpacklo_pd(0xff, s[2 * m], s[2 * m + 1]) +
+                 _mm512_maskz_unpackhi_pd(0xff, s[2 * m], s[2 * m + 1]);
+    for (int m = 0; m < 2; ++m)
+      quads[m] = blocks<even_blocks>(pairs[2 * m], pairs[2 * m + 1]) +
+                 blocks<odd_blocks>(pairs[2 * m], pairs[2 * m + 1]);
+    return blocks<even_blocks>(quads[0], quads[1]) + blocks<odd_blocks>(quads[0], quads[1]);
+  }
+
+  // 128-bit blocks 0, 2 of a then of b, or 1, 3 (the zero-masked form: see gradient_factor).
+  static constexpr int even_blocks = 0x88, odd_blocks = 0xdd;
+  template <int Which>
+  static V blocks(V a, V b) {
+    return _mm512_maskz_shuffle_f64x2(0xff, a, b, Which);
   }
 
   // i's pairs among the candidates [j_begin, j_end); returns how many lie within the support
@@ -131,22 +150,24 @@ struct RatePairLanes {
     const V fx = a00 * gx + a01 * gy, fy = a01 * gx + a11 * gy;
     const V side_i = load(d.mass), side_j = o.mass;
     const V divergence = vx * gx + vy * gy;
-    o.drho = _mm512_mask3_fmadd_pd(side_i, divergence, o.drho, in);
+    o.sum[sum_drho] = _mm512_mask3_fmadd_pd(side_i, divergence, o.sum[sum_drho], in);
     add_to_partners(d.drho + j, in, side_j * divergence);
-    o.acceleration[0] = _mm512_mask3_fmadd_pd(side_i, fx, o.acceleration[0], in);
-    o.acceleration[1] = _mm512_mask3_fmadd_pd(side_i, fy, o.acceleration[1], in);
+    V& ax = o.sum[sum_acceleration];
+    V& ay = o.sum[sum_acceleration + 1];
+    ax = _mm512_mask3_fmadd_pd(side_i, fx, ax, in);
+    ay = _mm512_mask3_fmadd_pd(side_i, fy, ay, in);
     add_to_partners(d.acceleration[0] + j, in, -(side_j * fx));
     add_to_partners(d.acceleration[1] + j, in, -(side_j * fy));
     if constexpr (Terms::energy) {
       const V work = all(0.5) * (vx * fx + vy * fy);
-      o.denergy = _mm512_mask3_fnmadd_pd(side_i, work, o.denergy, in);
+      o.sum[sum_energy] = _mm512_mask3_fnmadd_pd(side_i, work, o.sum[sum_energy], in);
       add_to_partners(d.denergy + j, in, -(side_j * work));
     }
     const V volume_i = load(d.volume), volume_j = o.volume;
     const V outer[4] = {vx * gx, vx * gy, vy * gx, vy * gy};
     for (int k = 0; k < 4; ++k) {
-      o.velocity_gradient[k] =
-          _mm512_mask3_fnmadd_pd(volume_i, outer[k], o.velocity_gradient[k], in);
+      V& l = o.sum[sum_velocity_gradient + k];
+      l = _mm512_mask3_fnmadd_pd(volume_i, outer[k], l, in);
       add_to_partners(d.velocity_gradient[k] + j, in, -(volume_j * outer[k]));
     }
   }
@@ -158,7 +179,8 @@ struct RatePairLanes {
 
   // CubicSpline::from_squared in lanes (both pieces, one kept).
   V gradient_factor(V r2) const {
-    const V r = _mm512_maskz_sqrt_pd(0xff, r2);  // the zero-masked forms: see sum_of_lanes
+    // The zero-masked forms: GCC 12 warns of the undefined inputs of the others.
+    const V r = _mm512_maskz_sqrt_pd(0xff, r2);
     const V q = r * all(inv_h);
     const V t = all(2) - q;
     const V near = all(near_scale) * (all(-2) + all(1.5) * q);

@@ -118,6 +118,18 @@ void check_lanes_against_pairs() {
 
 }  // namespace
 
+TEST_CASE("a particle's eight lane sums are added across the lanes, each to its own",
+          "[physics][pairs]") {
+  using Lanes = RatePairLanes<PairTerms<true, false, false, Coupling::none, false>>;
+  Lanes::V s[8];
+  for (int m = 0; m < 8; ++m)
+    for (int lane = 0; lane < 8; ++lane)
+      s[m][lane] = 8 * m + lane + (lane == 5 ? 0.25 : 0);  // exact in double
+  const Lanes::V total = Lanes::sums_across_lanes(s);
+  for (int m = 0; m < 8; ++m)
+    REQUIRE(total[m] == 64 * m + 28.25);
+}
+
 TEST_CASE("pair terms in vector lanes equal the one-pair-at-a-time terms", "[physics][pairs]") {
   SECTION("viscosity") {
     check_lanes_against_pairs<PairTerms<true, false, false, Coupling::none, false>>();

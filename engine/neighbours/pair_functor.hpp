@@ -3,8 +3,9 @@
 // `Own` while a traversal runs over i's partners, so that share stays in registers instead of
 // going to memory once per pair:
 //   Own own(i);  fn(own, i, j, x_ij, r2);  (writes j's share)  flush(own, i);
-// for_each_pair first gathers the pairs of all particles of a cell, whatever the functor. A
-// batched one also has prepare(PairBatch&), where it works out per-pair values (the kernel's
+// for_each_pair first gathers the pairs of all particles of a cell, for every functor but
+// one that tests its candidates itself (CandidateRangeFn, below). A batched one also has
+// prepare(PairBatch&), where it works out per-pair values (the kernel's
 // square root and division) for the whole batch in vector lanes before it takes the pairs
 // one by one:
 //   prepare(batch);  Own own(i);  fn(own, i, BatchedPair{j, x_ij, r2, r, f});  flush(own, i);
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "engine/core/types.hpp"
+#include "engine/particles/views.hpp"
 
 namespace iksph {
 
@@ -63,11 +65,12 @@ concept BatchedPairFn = AccumulatingPairFn<Fn> &&
 
 // One that tests its candidates itself, in vector lanes: for_each_pair hands it each range
 // of i's candidates as it stands in the cell-sorted arrays, without gathering the pairs first:
-//   Own own(i);  kept += fn.candidates(own, i, j_begin, j_end, r2max);  ...  flush(own, i);
-template <class Fn>
+//   Own own(i);  kept += fn.candidates(own, i, positions, j_begin, j_end, r2max);  ...
+//   flush(own, i);
+template <class Fn, int D>
 concept CandidateRangeFn = AccumulatingPairFn<Fn> &&
-    requires(Fn& fn, typename Fn::Own& own, Index i, Real r2max) {
-  { fn.candidates(own, i, i, i, r2max) } -> std::convertible_to<std::size_t>;
+    requires(Fn& fn, typename Fn::Own& own, Index i, const PositionView<D>& pos, Real r2max) {
+  { fn.candidates(own, i, pos, i, i, r2max) } -> std::convertible_to<std::size_t>;
 };
 
 // A plain functor seen as one that accumulates nothing.

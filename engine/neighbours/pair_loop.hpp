@@ -9,13 +9,15 @@
 // The order in which a particle receives its pair contributions is fixed by parity, slab,
 // base cell and position in the cells, never by the thread schedule: results are
 // bit-identical for any thread count.
-// for_each_pair has one traversal for every functor: the pairs of a cell's particles are
-// gathered first, a cell's worth at a time, and a batched functor (pair_functor.hpp) works
-// out per-pair values for the whole batch in its prepare() before it takes the pairs; any
-// other functor takes them as they are. So no functor may move particles.
+// for_each_pair gathers the pairs of a cell's particles first, a cell's worth at a time, and
+// a batched functor (pair_functor.hpp) works out per-pair values for the whole batch in its
+// prepare() before it takes the pairs; any other functor takes them as they are, except one
+// that tests its candidates itself (CandidateRangeFn), which gets the same ranges of
+// candidates in the same order instead. So no functor may move particles.
 //
 // for_each_neighbour visits every ordered pair (i, j), i != j, and fn writes particle i only.
-// Both return the number of times they called fn.
+// Both return the number of pairs within the support they found (for a functor called pair by
+// pair, the number of calls).
 #pragma once
 
 #include <array>
@@ -172,17 +174,18 @@ inline std::size_t batched_pairs_of_base(const CellGrid<D>& grid, const Position
 
 // The same cells and ranges for a functor that tests its candidates itself.
 template <int D, class PairFn>
-inline std::size_t candidate_ranges_of_base(const CellGrid<D>& grid, const IVec<D>& base,
-                                            Real r2max, PairFn& fn) {
+inline std::size_t candidate_ranges_of_base(const CellGrid<D>& grid, const PositionView<D>& pos,
+                                            const IVec<D>& base, Real r2max, PairFn& fn) {
   std::size_t kept = 0;
   for (const auto& source : BaseStencil<D>::sources) {
     if (source.group_count == 0) break;
     const SourceRanges<D> s = source_ranges(grid, base, source);
-    for (Index i = grid.begin(s.a); s.count > 0 && i < grid.end(s.a); ++i) {
+    if (s.count == 0) continue;
+    for (Index i = grid.begin(s.a); i < grid.end(s.a); ++i) {
       auto own = fn.own(i);
       for (int k = 0; k < s.count; ++k) {
         const Index j_begin = (k == 0 && s.first_is_own) ? i + 1 : s.ranges[k].begin;
-        kept += fn.candidates(own, i, j_begin, s.ranges[k].end, r2max);
+        kept += fn.candidates(own, i, pos, j_begin, s.ranges[k].end, r2max);
       }
       fn.flush(own, i);
     }
@@ -230,34 +233,36 @@ std::size_t for_each_pair(const CellGrid<D>& grid, const PositionView<D>& pos, R
                           PairFn&& fn) {
   const Real r2max = radius * radius;
   const IVec<D> dims = grid.dims();
-  const auto traverse = [&](auto& batched_fn) {
-    std::size_t calls = 0;
-#pragma omp parallel reduction(+ : calls)
+  // pairs_of_base(base) for every base, with one per thread, made by make_pairs_of_base().
+  const auto traverse = [&](auto make_pairs_of_base) {
+    std::size_t pairs = 0;
+#pragma omp parallel reduction(+ : pairs)
     {
-      detail::BatchRoom<D> room;
-      auto base_fn = [&](const IVec<D>& base) {
-        calls += detail::batched_pairs_of_base(grid, pos, base, r2max, batched_fn, room);
-      };
+      auto pairs_of_base = make_pairs_of_base();
+      auto base_fn = [&](const IVec<D>& base) { pairs += pairs_of_base(base); };
       detail::for_each_base_by_slabs(dims, base_fn);
     }
-    return calls;
+    return pairs;
   };
-  if constexpr (CandidateRangeFn<std::decay_t<PairFn>>) {
-    std::size_t kept = 0;
-#pragma omp parallel reduction(+ : kept)
-    {
-      auto base_fn = [&](const IVec<D>& base) {
-        kept += detail::candidate_ranges_of_base(grid, base, r2max, fn);
+  const auto batched = [&](auto& batched_fn) {
+    return traverse([&] {
+      return [&, room = detail::BatchRoom<D>{}](const IVec<D>& base) mutable {
+        return detail::batched_pairs_of_base(grid, pos, base, r2max, batched_fn, room);
       };
-      detail::for_each_base_by_slabs(dims, base_fn);
-    }
-    return kept;
+    });
+  };
+  if constexpr (CandidateRangeFn<std::decay_t<PairFn>, D>) {
+    return traverse([&] {
+      return [&](const IVec<D>& base) {
+        return detail::candidate_ranges_of_base(grid, pos, base, r2max, fn);
+      };
+    });
   } else if constexpr (BatchedPairFn<std::decay_t<PairFn>, D>) {
-    return traverse(fn);
+    return batched(fn);
   } else {
     decltype(auto) acc = as_accumulating(fn);
-    detail::AsBatched<D, std::remove_reference_t<decltype(acc)>> batched{acc};
-    return traverse(batched);
+    detail::AsBatched<D, std::remove_reference_t<decltype(acc)>> as_batched{acc};
+    return batched(as_batched);
   }
 }
 

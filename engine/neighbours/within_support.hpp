@@ -16,9 +16,11 @@
 #include "engine/core/types.hpp"
 #include "engine/particles/views.hpp"
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(EIGEN_VECTORIZE) && \
     !defined(IKSPH_SINGLE_PRECISION)
-#include <immintrin.h>
 #define IKSPH_WITHIN_SUPPORT_AVX512 1
 #else
 #define IKSPH_WITHIN_SUPPORT_AVX512 0
@@ -48,6 +50,34 @@ Index append_within_scalar(const PositionView<D>& pos, const Vec<D>& xi, Index j
   return count;
 }
 
+#if defined(__AVX512F__) && !defined(IKSPH_SINGLE_PRECISION)
+// Eight candidates j .. j + 7 of particle i in 2D (the lanes past j_end masked off): their
+// x_ij and r^2, and which lie within r2max. r^2 as the scalar form rounds it: each product
+// rounded, then the sum (the rounding forms are never contracted into a fused multiply-add;
+// the zero-masked ones because GCC 12 warns of the undefined inputs of the others). Shared by
+// the gathering below and the pair terms in lanes (rate_pair_lanes.hpp), so that both keep
+// the same pairs.
+struct EightCandidates {
+  __mmask8 valid, within;
+  __m512d dx, dy, r2;
+};
+
+inline EightCandidates eight_candidates(const double* const (&x)[2], __m512d x0, __m512d y0,
+                                        Index j, Index j_end, __m512d limit) {
+  EightCandidates c;
+  const Index left = j_end - j;
+  c.valid = left >= 8 ? __mmask8(0xff) : __mmask8((1u << left) - 1);
+  c.dx = _mm512_sub_pd(x0, _mm512_maskz_loadu_pd(c.valid, x[0] + j));
+  c.dy = _mm512_sub_pd(y0, _mm512_maskz_loadu_pd(c.valid, x[1] + j));
+  constexpr int nearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+  c.r2 =
+      _mm512_maskz_add_round_pd(c.valid, _mm512_maskz_mul_round_pd(c.valid, c.dx, c.dx, nearest),
+                                _mm512_maskz_mul_round_pd(c.valid, c.dy, c.dy, nearest), nearest);
+  c.within = _mm512_mask_cmp_pd_mask(c.valid, c.r2, limit, _CMP_LT_OQ);
+  return c;
+}
+#endif
+
 #if IKSPH_WITHIN_SUPPORT_AVX512
 // The same for 2D in double, eight candidates at a time; the tail is masked.
 static_assert(sizeof(Index) == 4, "the index lanes are 32-bit");
@@ -57,23 +87,14 @@ inline Index append_within_avx512(const PositionView<2>& pos, const Vec<2>& xi, 
   const __m512d x0 = _mm512_set1_pd(xi[0]), y0 = _mm512_set1_pd(xi[1]);
   const __m512d limit = _mm512_set1_pd(r2max);
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const double* const x[2] = {pos.x[0], pos.x[1]};
   for (Index j = j_begin; j < j_end; j += 8) {
-    const Index left = j_end - j;
-    const __mmask8 valid = left >= 8 ? __mmask8(0xff) : __mmask8((1u << left) - 1);
-    const __m512d dx = _mm512_sub_pd(x0, _mm512_maskz_loadu_pd(valid, pos.x[0] + j));
-    const __m512d dy = _mm512_sub_pd(y0, _mm512_maskz_loadu_pd(valid, pos.x[1] + j));
-    // dx^2 + dy^2 as the scalar form rounds it: each product rounded, then the sum (the
-    // rounding forms are never contracted into a fused multiply-add; the zero-masked ones
-    // because GCC 12 warns of the undefined inputs of the others).
-    constexpr int nearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
-    const __m512d r2 =
-        _mm512_maskz_add_round_pd(valid, _mm512_maskz_mul_round_pd(valid, dx, dx, nearest),
-                                  _mm512_maskz_mul_round_pd(valid, dy, dy, nearest), nearest);
-    const __mmask8 keep = _mm512_mask_cmp_pd_mask(valid, r2, limit, _CMP_LT_OQ);
+    const EightCandidates c = eight_candidates(x, x0, y0, j, j_end, limit);
+    const __mmask8 keep = c.within;
     const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(j), lanes);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(partner + count),
                         _mm256_maskz_compress_epi32(keep, index));
-    _mm512_storeu_pd(r2_out + count, _mm512_maskz_compress_pd(keep, r2));
+    _mm512_storeu_pd(r2_out + count, _mm512_maskz_compress_pd(keep, c.r2));
     count += _mm_popcnt_u32(keep);
   }
   return count;

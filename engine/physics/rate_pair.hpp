@@ -32,7 +32,6 @@ template <int D>
 struct RatePairData {
   static constexpr int NS = symmetric_components<D>;
   // inputs: the predicted mid-step state
-  std::array<const Real* __restrict, D> x{};  // the positions the pair loop uses
   std::array<const Real* __restrict, D> v{};
   const Real* __restrict rho = nullptr;
   const Real* __restrict mass = nullptr;

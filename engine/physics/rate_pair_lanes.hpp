@@ -3,22 +3,24 @@
 // partners of a range are adjacent in memory), tests the distance in vector lanes and works
 // out the terms of the pairs within the support, masked, with no gathering of the pairs
 // first. Partner j's inputs come in with one load per array for eight candidates and its sums
-// go back with one masked store; gathers and scatters, which fetch about one element per cycle
-// on this machine, are never used (perf/RESULTS.md). About one lane in three holds a pair,
-// yet it takes the pit's pairs in less than half the time of RatePair's one-pair-at-a-time
-// body, because that body's cost was its ~110 scalar instructions a pair.
+// go back with one masked store; gathers and scatters, which take some 0.6 ns an element on
+// this machine (as long as the scalar loads they would replace), are never used
+// (perf/RESULTS.md). Only about a quarter of the lanes hold a pair, yet the pit's pair phase
+// takes 0.6 of the time of RatePair's, whose cost was its ~110 scalar instructions a pair.
 //
-// i's sums build up in lanes and are added across the lanes at flush, so they round unlike
-// RatePair's; the result does not depend on the thread count (the traversal is the same) and
-// agrees with RatePair to round-off (tests/unit/physics/test_rate_pair_lanes.cpp).
+// The per-pair values round a little unlike RatePair's (fused multiply-adds, r / r^2), and
+// i's sums build up in lanes and are added across the lanes at flush; the pairs are the same
+// (the shared distance test, within_support.hpp), the result does not depend on the thread
+// count (the traversal is the same) and agrees with RatePair to round-off
+// (tests/unit/physics/test_rate_pair_lanes.cpp, in the builds with AVX-512: release).
 // Covers the effects the pit uses (viscosity, energy, any coupling applied per particle);
 // artificial stress, the pairwise coupling, gradient correction and cracks take RatePair.
 #pragma once
 
+#include "engine/neighbours/within_support.hpp"
 #include "engine/physics/rate_pair.hpp"
 
 #if defined(__AVX512F__) && !defined(IKSPH_SINGLE_PRECISION)
-#include <immintrin.h>
 #define IKSPH_RATE_PAIR_LANES 1
 #else
 #define IKSPH_RATE_PAIR_LANES 0
@@ -26,10 +28,12 @@
 
 namespace iksph {
 
+// (Double precision is in the macro.)
 template <int D, class Terms>
-inline constexpr bool rate_pair_in_lanes =
-    IKSPH_RATE_PAIR_LANES&& D == 2 && std::is_same_v<Real, double> && !Terms::artificial_stress &&
-    Terms::coupling != Coupling::pairwise && !Terms::gradient_correction;
+inline constexpr bool rate_pair_in_lanes = bool(IKSPH_RATE_PAIR_LANES) && D == 2 &&
+                                           !Terms::artificial_stress
+                                           && Terms::coupling != Coupling::pairwise &&
+                                           !Terms::gradient_correction;
 
 #if IKSPH_RATE_PAIR_LANES
 
@@ -51,7 +55,7 @@ struct RatePairLanes {
   static constexpr int sum_drho = 0, sum_acceleration = 1, sum_velocity_gradient = 3,
                        sum_energy = 7;
   struct Own {
-    V x[2], v[2], stress[3], rho, mass, volume, sound_speed;
+    V v[2], stress[3], rho, mass, volume, sound_speed;
     V sum[8];
   };
 
@@ -60,7 +64,6 @@ struct RatePairLanes {
   Own own(Index i) const {
     Own o;
     for (int k = 0; k < 2; ++k) {
-      o.x[k] = all(d.x[k][i]);
       o.v[k] = all(d.v[k][i]);
     }
     for (int k = 0; k < 3; ++k)
@@ -108,67 +111,61 @@ struct RatePairLanes {
 
   // i's pairs among the candidates [j_begin, j_end); returns how many lie within the support
   // (coincident particles counted, though they add nothing: no direction, no gradient).
-  std::size_t candidates(Own& o, Index, Index j_begin, Index j_end, Real r2max) const {
+  std::size_t candidates(Own& o, Index i, const PositionView<2>& pos, Index j_begin, Index j_end,
+                         Real r2max) const {
     // The arrays' addresses in registers: a copy the partners' stores cannot alias.
     const RatePairData<2> data = d;
+    const double* const x[2] = {pos.x[0], pos.x[1]};
+    const V x0 = all(x[0][i]), y0 = all(x[1][i]), limit = all(r2max);
     std::size_t kept = 0;
     for (Index j = j_begin; j < j_end; j += 8) {
-      const Index left = j_end - j;
-      const __mmask8 valid = left >= 8 ? __mmask8(0xff) : __mmask8((1u << left) - 1);
-      const V dx = o.x[0] - _mm512_maskz_loadu_pd(valid, data.x[0] + j);
-      const V dy = o.x[1] - _mm512_maskz_loadu_pd(valid, data.x[1] + j);
-      // r^2 rounded as the gathering's distance test (within_support.hpp) rounds it, so both
-      // keep the same pairs: each product rounded, then the sum, never a fused multiply-add.
-      constexpr int nearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
-      const V r2 =
-          _mm512_maskz_add_round_pd(valid, _mm512_maskz_mul_round_pd(valid, dx, dx, nearest),
-                                    _mm512_maskz_mul_round_pd(valid, dy, dy, nearest), nearest);
-      const __mmask8 within = _mm512_mask_cmp_pd_mask(valid, r2, all(r2max), _CMP_LT_OQ);
-      if (within == 0) continue;
-      kept += _mm_popcnt_u32(within);
-      const __mmask8 in = _mm512_mask_cmp_pd_mask(within, r2, all(0), _CMP_NEQ_OQ);
-      add_pairs(data, o, j, in, dx, dy, r2);
+      const EightCandidates c = eight_candidates(x, x0, y0, j, j_end, limit);
+      if (c.within == 0) continue;
+      kept += _mm_popcnt_u32(c.within);
+      const __mmask8 in = _mm512_mask_cmp_pd_mask(c.within, c.r2, all(0), _CMP_NEQ_OQ);
+      add_pairs(data, o, j, in, c.dx, c.dy, c.r2);
     }
     return kept;
   }
 
   // The pairs (i, j + lane) of the lanes in `in`, each term as RatePair::operator() has it.
-  void add_pairs(const RatePairData<2>& d, Own& o, Index j, __mmask8 in, V dx, V dy, V r2) const {
+  void add_pairs(const RatePairData<2>& data, Own& o, Index j, __mmask8 in, V dx, V dy,
+                 V r2) const {
     const auto load = [&](const Real* from) { return _mm512_maskz_loadu_pd(in, from + j); };
-    const V factor = gradient_factor(r2);
+    const V factor = gradient_factor(in, r2);
     const V gx = dx * factor, gy = dy * factor;
-    const V vx = o.v[0] - load(d.v[0]), vy = o.v[1] - load(d.v[1]);
+    const V vx = o.v[0] - load(data.v[0]), vy = o.v[1] - load(data.v[1]);
     // The symmetric layout (tensor.hpp): xx, yy, xy.
-    V a00 = o.stress[0] + load(d.specific_stress[0]);
-    V a11 = o.stress[1] + load(d.specific_stress[1]);
-    const V a01 = o.stress[2] + load(d.specific_stress[2]);
+    V a00 = o.stress[0] + load(data.specific_stress[0]);
+    V a11 = o.stress[1] + load(data.specific_stress[1]);
+    const V a01 = o.stress[2] + load(data.specific_stress[2]);
     if constexpr (Terms::viscosity) {
-      const V pi = viscous_pressure(d, o, load, vx * dx + vy * dy, r2);
+      const V pi = viscous_pressure(data, o, load, vx * dx + vy * dy, r2);
       a00 -= pi;
       a11 -= pi;
     }
     const V fx = a00 * gx + a01 * gy, fy = a01 * gx + a11 * gy;
-    const V side_i = load(d.mass), side_j = o.mass;
+    const V side_i = load(data.mass), side_j = o.mass;
     const V divergence = vx * gx + vy * gy;
     o.sum[sum_drho] = _mm512_mask3_fmadd_pd(side_i, divergence, o.sum[sum_drho], in);
-    add_to_partners(d.drho + j, in, side_j * divergence);
+    add_to_partners(data.drho + j, in, side_j * divergence);
     V& ax = o.sum[sum_acceleration];
     V& ay = o.sum[sum_acceleration + 1];
     ax = _mm512_mask3_fmadd_pd(side_i, fx, ax, in);
     ay = _mm512_mask3_fmadd_pd(side_i, fy, ay, in);
-    add_to_partners(d.acceleration[0] + j, in, -(side_j * fx));
-    add_to_partners(d.acceleration[1] + j, in, -(side_j * fy));
+    add_to_partners(data.acceleration[0] + j, in, -(side_j * fx));
+    add_to_partners(data.acceleration[1] + j, in, -(side_j * fy));
     if constexpr (Terms::energy) {
       const V work = all(0.5) * (vx * fx + vy * fy);
       o.sum[sum_energy] = _mm512_mask3_fnmadd_pd(side_i, work, o.sum[sum_energy], in);
-      add_to_partners(d.denergy + j, in, -(side_j * work));
+      add_to_partners(data.denergy + j, in, -(side_j * work));
     }
-    const V volume_i = load(d.volume), volume_j = o.volume;
+    const V volume_i = load(data.volume), volume_j = o.volume;
     const V outer[4] = {vx * gx, vx * gy, vy * gx, vy * gy};
     for (int k = 0; k < 4; ++k) {
       V& l = o.sum[sum_velocity_gradient + k];
       l = _mm512_mask3_fnmadd_pd(volume_i, outer[k], l, in);
-      add_to_partners(d.velocity_gradient[k] + j, in, -(volume_j * outer[k]));
+      add_to_partners(data.velocity_gradient[k] + j, in, -(volume_j * outer[k]));
     }
   }
 
@@ -178,27 +175,27 @@ struct RatePairLanes {
   }
 
   // CubicSpline::from_squared in lanes (both pieces, one kept).
-  V gradient_factor(V r2) const {
-    // The zero-masked forms: GCC 12 warns of the undefined inputs of the others.
-    const V r = _mm512_maskz_sqrt_pd(0xff, r2);
+  // Only the lanes in `in` are worked out (no 0/0 from empty lanes to raise a flag).
+  V gradient_factor(__mmask8 in, V r2) const {
+    const V r = _mm512_maskz_sqrt_pd(in, r2);
     const V q = r * all(inv_h);
     const V t = all(2) - q;
     const V near = all(near_scale) * (all(-2) + all(1.5) * q);
-    const V far = all(far_scale) * t * t * (r / r2);
+    const V far = all(far_scale) * t * t * _mm512_maskz_div_pd(in, r, r2);
     return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, all(1), _CMP_LT_OQ), far, near);
   }
 
   // Pi_ij of the artificial viscosity (RatePair::pair_tensor), zero for receding pairs.
   template <class Load>
-  V viscous_pressure(const RatePairData<2>& d, const Own& o, const Load& load, V v_dot_x,
+  V viscous_pressure(const RatePairData<2>& data, const Own& o, const Load& load, V v_dot_x,
                      V r2) const {
     const V approach = _mm512_maskz_min_pd(0xff, v_dot_x, all(0));
     const V spread = r2 + all(spread_floor);
-    const V rho = all(0.5) * (o.rho + load(d.rho));
+    const V rho = all(0.5) * (o.rho + load(data.rho));
     const V inverse = all(1) / (spread * rho);
-    const V mu = all(d.h) * approach * rho * inverse;
-    const V c = all(0.5) * (o.sound_speed + load(d.sound_speed));
-    return (all(-d.alpha) * c * mu + all(d.beta) * mu * mu) * (spread * inverse);
+    const V mu = all(data.h) * approach * rho * inverse;
+    const V c = all(0.5) * (o.sound_speed + load(data.sound_speed));
+    return (all(-data.alpha) * c * mu + all(data.beta) * mu * mu) * (spread * inverse);
   }
 };
 

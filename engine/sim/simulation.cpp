@@ -47,12 +47,19 @@ struct HeldAxes {
   }
 };
 
+// The positions the cell sort and the pair loop use.
 template <int D>
-template <class PairFn>
-std::size_t Simulation<D>::pairs_with(PairFn&& fn) {
+PositionView<D> Simulation<D>::mid_step_positions() const {
   PositionView<D> positions(store_);
   for (int d = 0; d < D; ++d)
     positions.x[d] = store_.real(Field::half_position, d).data();
+  return positions;
+}
+
+template <int D>
+template <class PairFn>
+std::size_t Simulation<D>::pairs_with(PairFn&& fn) {
+  const PositionView<D> positions = mid_step_positions();
   if (!cracks_.empty()) {
     CrackFilter<std::decay_t<PairFn>, D> filter{fn, &cracks_, near_crack_.data()};
     for (int d = 0; d < D; ++d)
@@ -341,9 +348,7 @@ void Simulation<D>::sum_pair_rates(Real dt) {
 template <int D>
 void Simulation<D>::sort_by_predicted_positions(Real dt) {
   auto predicted = vector_field(store_, Field::half_position);
-  PositionView<D> keys(store_);
-  for (int d = 0; d < D; ++d)
-    keys.x[d] = predicted[d];
+  const PositionView<D> keys = mid_step_positions();
   {
     auto scope = timer_.measure(Phase::cells);
     const HeldAxes held = held_axes();
@@ -438,7 +443,6 @@ void Simulation<D>::accumulate_pair_terms() {
   constexpr int NS = symmetric_components<D>;
   RatePairData<D> data;
   for (int d = 0; d < D; ++d) {
-    data.x[d] = store_.real(Field::half_position, d).data();
     data.v[d] = store_.real(Field::half_velocity, d).data();
     data.acceleration[d] = store_.real(Field::acceleration, d).data();
   }
@@ -484,12 +488,10 @@ void Simulation<D>::accumulate_pair_terms() {
                   [&]<class Terms>() {
 #if IKSPH_RATE_PAIR_LANES
                     if constexpr (rate_pair_in_lanes<D, Terms>)
-                      if (cracks_.empty()) {
-                        PositionView<D> positions(store_);
-                        for (int d = 0; d < D; ++d)
-                          positions.x[d] = data.x[d];
-                        pair_evaluations_ += for_each_pair(grid_, positions, kernel_.support(),
-                                                           RatePairLanes<Terms>(data, kernel_));
+                      if (cracks_.empty()) {  // the crack filter takes pairs one by one
+                        pair_evaluations_ +=
+                            for_each_pair(grid_, mid_step_positions(), kernel_.support(),
+                                          RatePairLanes<Terms>(data, kernel_));
                         return;
                       }
 #endif

@@ -100,6 +100,7 @@ class Simulation {
   // Runs the pair loop with fn, through the crack filter when there are cracks.
   template <class PairFn>
   std::size_t pairs_with(PairFn&& fn);
+  PositionView<D> mid_step_positions() const;
   void finish_rates(Real dt);
   // Per-particle functions of the step (deduced types: for simulation.cpp only).
   auto rate_finisher(Real dt);

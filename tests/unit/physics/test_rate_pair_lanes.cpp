@@ -1,6 +1,7 @@
 // The pair terms in vector lanes (rate_pair_lanes.hpp) against RatePair's one pair at a time:
 // the same pairs, the same rates to round-off, for every combination of terms they cover;
-// and bit for bit the same for any thread count.
+// and bit for bit the same for any thread count. Only builds with AVX-512 have the lanes (the
+// release preset, which CI runs too).
 #include <omp.h>
 
 #include <catch2/catch.hpp>
@@ -41,7 +42,7 @@ struct PairInputs {
       for (int k = 0; k < 2; ++k)
         inputs[k][i] = u(rng);  // v, m/s
       for (int k = 2; k < 5; ++k)
-        inputs[k][i] = 1e3 * u(rng);             // sigma / rho^2
+        inputs[k][i] = 0.1 * u(rng);             // sigma / rho^2: of the size of Pi_ij here
       inputs[5][i] = 1000 * (1 + 0.1 * u(rng));  // rho
       inputs[6][i] = 50 * (1 + 0.1 * u(rng));    // c
       inputs[7][i] = 0.01 * (1 + 0.1 * u(rng));  // m / rho
@@ -55,7 +56,6 @@ struct PairInputs {
     rates.assign(8, std::vector<Real>(store.size(), 0));
     RatePairData<2> d;
     for (int k = 0; k < 2; ++k) {
-      d.x[k] = store.real(Field::position, k).data();
       d.v[k] = inputs[k].data();
       d.acceleration[k] = rates[1 + k].data();
     }
@@ -70,8 +70,8 @@ struct PairInputs {
       d.velocity_gradient[k] = rates[3 + k].data();
     d.denergy = rates[7].data();
     d.h = kH;
-    d.alpha = 1;
-    d.beta = 1;
+    d.alpha = 1.5;  // unequal, so that swapping them shows
+    d.beta = 0.7;
     return d;
   }
 
@@ -103,9 +103,10 @@ void check_lanes_against_pairs() {
       continue;
     }
     REQUIRE(scale > 0);
-    // The same ~10 terms a particle in another order (i's in eight lanes, added across at
-    // the end): round-off of a few 1e-16 of the largest term; 1e-12 of the largest rate leaves
-    // room for sums that cancel, and any wrong term shows at 1e-2 or more.
+    // The same ~10 terms a particle, rounded a little otherwise and summed in another order
+    // (i's in eight lanes, added across at the end): round-off of a few 1e-16 of the largest
+    // term; 1e-12 of the largest rate leaves room for sums that cancel, and a wrong term shows
+    // at 1e-3 or more (the stress and viscosity terms are of a size here).
     for (std::size_t i = 0; i < lanes[r].size(); ++i)
       REQUIRE(std::abs(lanes[r][i] - reference[r][i]) <= 1e-12 * scale);
   }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Times the full pit_walls case (50,400 particles, 13,000 steps, stage-end frames) with the
-# given binaries, on 1 and 2 threads, REPS times each, interleaved, after checking that both
-# cores are free (two busy loops side by side: user time about twice wall time).
+# given binaries, on 1 and 2 threads, REPS times each, interleaved, checking before every
+# 2-thread run (and at the end) that both cores are free (two busy loops side by side: user
+# time about twice wall time, about 2.3 s wall when the machine is quiet).
 #   perf/pit_timing.sh REPS BINARY...     e.g. perf/pit_timing.sh 3 build/release/apps/iksph
 # With PIT_TIMING_KEEP=DIR the last run's results folder is kept there.
 set -euo pipefail
@@ -18,6 +19,8 @@ both_cores
 for ((r = 1; r <= reps; ++r)); do
   for threads in 2 1; do
     for binary in "$@"; do
+      # The other tenants come and go: a 2-thread run is only as good as the check before it.
+      if [ "$threads" = 2 ]; then both_cores; fi
       start=$(date +%s.%N)
       "$binary" run "$scene" --out "$work/run" --quiet --no-figures --threads "$threads" >/dev/null
       end=$(date +%s.%N)

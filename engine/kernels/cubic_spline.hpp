@@ -68,17 +68,27 @@ class CubicSpline {
     return {r, 0};
   }
 
+  // The constants of gradient_factor from r: 1/h, and the scales of its inner (q < 1) and
+  // outer pieces, factor = near (-2 + 1.5 q) or far (2 - q)^2 / r.
+  struct FactorScales {
+    Real inv_h, near, far;
+  };
+  FactorScales factor_scales() const {
+    return {inv_h_, norm_ * inv_h_ * inv_h_, -norm_ * inv_h_ * Real(0.5)};
+  }
+
   // from_squared over n distances at once, in vector lanes: every lane works out both pieces
   // and keeps one, each in the scalar form's order of operations, so the results are the same
   // to the bit. Beyond the support the factor is not zero here; callers pass distances within.
   void from_squared(const Real* __restrict r2, Real* __restrict r, Real* __restrict factor,
                     Index n) const {
-    const Real inner = norm_ * inv_h_ * inv_h_, outer = -norm_ * inv_h_ * Real(0.5);
+    const FactorScales scales = factor_scales();
+    const Real inv_h = scales.inv_h, inner = scales.near, outer = scales.far;
 #pragma omp simd
     for (Index k = 0; k < n; ++k) {
       const Real rk = std::sqrt(r2[k]);
       const Real inverse_r2 = 1 / r2[k];
-      const Real q = rk * inv_h_;
+      const Real q = rk * inv_h;
       const Real t = 2 - q;
       const Real near = inner * (-2 + Real(1.5) * q);
       const Real far = outer * t * t * (rk * inverse_r2);

@@ -5,9 +5,8 @@
 //   Own own(i);  fn(own, i, j, x_ij, r2);  (writes j's share)  flush(own, i);
 // for_each_pair first gathers the pairs of all particles of a cell, for every functor but
 // one that tests its candidates itself (CandidateRangeFn, below). A batched one also has
-// prepare(PairBatch&), where it works out per-pair values (the kernel's
-// square root and division) for the whole batch in vector lanes before it takes the pairs
-// one by one:
+// prepare(PairBatch&), where it works out per-pair values (the kernel's square root and
+// division) for the whole batch in vector lanes before it takes the pairs one by one:
 //   prepare(batch);  Own own(i);  fn(own, i, BatchedPair{j, x_ij, r2, r, f});  flush(own, i);
 #pragma once
 

@@ -16,8 +16,11 @@
 #include "engine/core/types.hpp"
 #include "engine/particles/views.hpp"
 
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && !defined(IKSPH_SINGLE_PRECISION)
 #include <immintrin.h>
+#define IKSPH_EIGHT_CANDIDATES 1  // eight_candidates() below
+#else
+#define IKSPH_EIGHT_CANDIDATES 0
 #endif
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(EIGEN_VECTORIZE) && \
     !defined(IKSPH_SINGLE_PRECISION)
@@ -50,7 +53,7 @@ Index append_within_scalar(const PositionView<D>& pos, const Vec<D>& xi, Index j
   return count;
 }
 
-#if defined(__AVX512F__) && !defined(IKSPH_SINGLE_PRECISION)
+#if IKSPH_EIGHT_CANDIDATES
 // Eight candidates j .. j + 7 of particle i in 2D (the lanes past j_end masked off): their
 // x_ij and r^2, and which lie within r2max. r^2 as the scalar form rounds it: each product
 // rounded, then the sum (the rounding forms are never contracted into a fused multiply-add;
@@ -90,12 +93,11 @@ inline Index append_within_avx512(const PositionView<2>& pos, const Vec<2>& xi, 
   const double* const x[2] = {pos.x[0], pos.x[1]};
   for (Index j = j_begin; j < j_end; j += 8) {
     const EightCandidates c = eight_candidates(x, x0, y0, j, j_end, limit);
-    const __mmask8 keep = c.within;
     const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(j), lanes);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(partner + count),
-                        _mm256_maskz_compress_epi32(keep, index));
-    _mm512_storeu_pd(r2_out + count, _mm512_maskz_compress_pd(keep, c.r2));
-    count += _mm_popcnt_u32(keep);
+                        _mm256_maskz_compress_epi32(c.within, index));
+    _mm512_storeu_pd(r2_out + count, _mm512_maskz_compress_pd(c.within, c.r2));
+    count += _mm_popcnt_u32(c.within);
   }
   return count;
 }

@@ -20,15 +20,12 @@
 #include "engine/neighbours/within_support.hpp"
 #include "engine/physics/rate_pair.hpp"
 
-#if defined(__AVX512F__) && !defined(IKSPH_SINGLE_PRECISION)
-#define IKSPH_RATE_PAIR_LANES 1
-#else
-#define IKSPH_RATE_PAIR_LANES 0
-#endif
+// The lanes stand on the shared distance test: AVX-512 in double precision.
+#define IKSPH_RATE_PAIR_LANES IKSPH_EIGHT_CANDIDATES
 
 namespace iksph {
 
-// (Double precision is in the macro.)
+// Whether a step's pair terms take the lanes (double precision is in the macro).
 template <int D, class Terms>
 inline constexpr bool rate_pair_in_lanes = bool(IKSPH_RATE_PAIR_LANES) && D == 2 &&
                                            !Terms::artificial_stress
@@ -42,13 +39,12 @@ struct RatePairLanes {
   using V = __m512d;  // GCC's vector type: + - * / act lane by lane
   RatePairData<2> d;
   // The kernel's and the viscosity's constants, worked out once.
-  Real inv_h, near_scale, far_scale, spread_floor;
+  CubicSpline<2>::FactorScales kernel_scales;
+  Real spread_floor;
 
   RatePairLanes(const RatePairData<2>& data, const CubicSpline<2>& kernel)
       : d(data),
-        inv_h(1 / kernel.h()),
-        near_scale(CubicSpline<2>::normalisation(kernel.h()) * inv_h * inv_h),
-        far_scale(-CubicSpline<2>::normalisation(kernel.h()) * inv_h * Real(0.5)),
+        kernel_scales(kernel.factor_scales()),
         spread_floor(Real(0.01) * data.h * data.h) {}
 
   // Particle i's inputs in every lane, and its eight sums lane by lane.
@@ -60,12 +56,13 @@ struct RatePairLanes {
   };
 
   static V all(Real value) { return _mm512_set1_pd(value); }
+  // The zero-masked forms with every lane set (0xff) stand for the plain intrinsics, whose
+  // undefined inputs GCC 12 warns of.
 
   Own own(Index i) const {
     Own o;
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < 2; ++k)
       o.v[k] = all(d.v[k][i]);
-    }
     for (int k = 0; k < 3; ++k)
       o.stress[k] = all(d.specific_stress[k][i]);
     o.rho = all(d.rho[i]);
@@ -102,7 +99,7 @@ struct RatePairLanes {
     return blocks<even_blocks>(quads[0], quads[1]) + blocks<odd_blocks>(quads[0], quads[1]);
   }
 
-  // 128-bit blocks 0, 2 of a then of b, or 1, 3 (the zero-masked form: see gradient_factor).
+  // 128-bit blocks 0, 2 of a then of b, or 1, 3.
   static constexpr int even_blocks = 0x88, odd_blocks = 0xdd;
   template <int Which>
   static V blocks(V a, V b) {
@@ -174,14 +171,14 @@ struct RatePairLanes {
     _mm512_mask_storeu_pd(at, in, _mm512_maskz_loadu_pd(in, at) + value);
   }
 
-  // CubicSpline::from_squared in lanes (both pieces, one kept).
-  // Only the lanes in `in` are worked out (no 0/0 from empty lanes to raise a flag).
+  // CubicSpline::from_squared in lanes (both pieces, one kept), in the lanes of `in` only (no
+  // 0/0 from empty lanes to raise a flag).
   V gradient_factor(__mmask8 in, V r2) const {
     const V r = _mm512_maskz_sqrt_pd(in, r2);
-    const V q = r * all(inv_h);
+    const V q = r * all(kernel_scales.inv_h);
     const V t = all(2) - q;
-    const V near = all(near_scale) * (all(-2) + all(1.5) * q);
-    const V far = all(far_scale) * t * t * _mm512_maskz_div_pd(in, r, r2);
+    const V near = all(kernel_scales.near) * (all(-2) + all(1.5) * q);
+    const V far = all(kernel_scales.far) * t * t * _mm512_maskz_div_pd(in, r, r2);
     return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, all(1), _CMP_LT_OQ), far, near);
   }
 

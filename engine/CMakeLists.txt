@@ -7,6 +7,7 @@ add_library(iksph_engine
   scene/scene_parser.cpp
   scene/scene_text.cpp
   scene/scene_writer.cpp
+  scene/key_reference.cpp
   io/particle_output.cpp
   io/vtu_writer.cpp
   io/checkpoint.cpp

@@ -20,10 +20,9 @@ Material soil(bool gruneisen) {
   m.youngs_modulus = 2e7;
   m.poisson_ratio = 0.3;
   if (gruneisen) {
-    m.eos = EquationOfState::mie_gruneisen;
-    m.gruneisen_c0 = std::sqrt(m.bulk_modulus() / m.density);
-    m.gruneisen_s = 1.5;
-    m.gruneisen_gamma = 1.0;
+    m.model = "mie_gruneisen";
+    const Real bulk = m.youngs_modulus / (3 * (1 - 2 * m.poisson_ratio));
+    m.set("c0", std::sqrt(bulk / m.density)).set("s", 1.5).set("gamma", 1.0);
   }
   return m;
 }

@@ -98,6 +98,47 @@ struct DensityAndForceOneSided : DensityAndForce<D> {
   }
 };
 
+// The alternative to the library's for_each_pair that BM_pairs_both_sides measures: every
+// ordered pair (i, j), i != j, over the full 3^D stencil of each cell, fn writing particle i
+// only; cells taken dynamically by the threads, since no two of them write the same
+// particle. Returns the number of calls.
+template <int D, class PairFn>
+std::size_t pairs_from_both_sides(const CellGrid<D>& grid, const PositionView<D>& pos, Real radius,
+                                  PairFn&& fn) {
+  const Real r2max = radius * radius;
+  const IVec<D> dims = grid.dims();
+  std::size_t calls = 0;
+#pragma omp parallel for schedule(dynamic, 16) reduction(+ : calls)
+  for (Index cell = 0; cell < grid.cell_count(); ++cell) {
+    if (grid.begin(cell) == grid.end(cell)) continue;
+    const IVec<D> c = grid.cell_coords(cell);
+    constexpr int stencil = D == 2 ? 9 : 27;
+    for (int k = 0; k < stencil; ++k) {
+      IVec<D> other;
+      int code = k;
+      for (int d = 0; d < D; ++d) {
+        other[d] = c[d] + code % 3 - 1;
+        code /= 3;
+      }
+      if ((other.array() < 0).any() || (other.array() >= dims.array()).any()) continue;
+      const Index b = grid.linear(other);
+      for (Index i = grid.begin(cell); i < grid.end(cell); ++i) {
+        const Vec<D> xi = pos[i];
+        for (Index j = grid.begin(b); j < grid.end(b); ++j) {
+          if (j == i) continue;
+          const Vec<D> xij = xi - pos[j];
+          const Real r2 = xij.squaredNorm();
+          if (r2 < r2max) {
+            fn(i, j, xij, r2);
+            ++calls;
+          }
+        }
+      }
+    }
+  }
+  return calls;
+}
+
 template <int D>
 struct Fixture {
   ParticleStore<D> store = scene<D>();
@@ -217,7 +258,7 @@ void BM_pairs_both_sides(benchmark::State& state) {
   omp_set_num_threads(static_cast<int>(state.range(0)));
   auto fn = fx.template functor<DensityAndForceOneSided<D>>();
   for (auto _ : state)
-    for_each_neighbour(fx.grid, PositionView<D>(fx.store), kRadius, fn);
+    pairs_from_both_sides(fx.grid, PositionView<D>(fx.store), kRadius, fn);
   report_pairs<D>(state, pairs);
 }
 

@@ -16,11 +16,12 @@ add_executable(iksph_unit_tests
   unit/physics/test_hard_cases.cpp
   unit/physics/test_stress_rate.cpp
   unit/physics/test_rate_pair_lanes.cpp
+  unit/physics/test_rate_pair_brute_force.cpp
   unit/scene/test_scene_parser.cpp
   unit/failure/test_failure_criterion.cpp
   unit/failure/test_coupling.cpp
   unit/excavation/test_killing.cpp
-  unit/failure/test_cracks.cpp
+  unit/cracks/test_cracks.cpp
   unit/io/test_vtu_roundtrip.cpp
   unit/boundaries/test_boundary_layers.cpp
 )

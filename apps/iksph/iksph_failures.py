@@ -22,9 +22,6 @@ import tomllib
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tests",
-                                "support"))
-
 SURFACE_BAND = 3.0  # m below the excavated outline that counts as the exposed surface
 WALL_BAND = 5.0     # m from a wall's box that counts as beside it
 FIRST = 20          # failed particles that say where failure began
@@ -32,7 +29,7 @@ MODES = {1: "tension", 2: "shear"}
 
 
 def read_last_frame(run_dir):
-    from frames import last_frame
+    from iksph_results import last_frame
     return last_frame(run_dir)
 
 

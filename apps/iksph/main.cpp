@@ -1,8 +1,10 @@
-// iksph: run, check and (later) sweep scenes. Thin: the engine does the work.
+// iksph: run, check and sweep scenes, and print the key reference. Thin: the engine does
+// the work.
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "apps/iksph/keys.hpp"
 #include "apps/iksph/options.hpp"
 #include "apps/iksph/runner.hpp"
 #include "apps/iksph/sweep.hpp"
@@ -27,7 +29,12 @@ int main(int argc, char** argv) {
       return app::check(parse_scene_file(options.scene, options.overrides));
     }
     if (args[0] == "sweep") return app::sweep(app::parse_sweep(rest));
+    if (args[0] == "keys") return app::keys(rest);
     throw InputError("unknown command '" + args[0] + "'\n" + app::usage());
+  } catch (const InputErrors& e) {
+    for (const auto& message : e.messages())
+      std::fprintf(stderr, "iksph: %s\n", message.c_str());
+    return 2;
   } catch (const InputError& e) {
     std::fprintf(stderr, "iksph: %s\n", e.what());
     return 2;

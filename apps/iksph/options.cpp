@@ -28,6 +28,7 @@ const char* usage() {
          "                    [--set KEY=VALUE]... [--max-steps N] [--emit slurm|parallel] "
          "[--no-figures]\n"
          "  iksph sweep --collect DIR\n"
+         "  iksph keys [--check FILE | --write FILE]   the scene key reference (cases/README.md)\n"
          "exit codes: 0 done, 2 bad input, 3 numerical fault\n";
 }
 

@@ -324,9 +324,11 @@ int check_scene(const Scene& scene) {
   for (const auto& [key, n] : counts)
     std::printf("  %-14s %-16s %ld\n", scene.materials[key.first].name.c_str(), key.second.c_str(),
                 n);
-  for (const auto& m : scene.materials)
-    std::printf("material %s: P-wave %.4g m/s, shear wave %.4g m/s\n", m.name.c_str(),
-                m.wave_speed(), std::sqrt(m.shear_modulus() / m.density));
+  for (const auto& m : sim.models())
+    std::printf("material %s (model %s): E %.4g Pa, P-wave %.4g m/s, shear wave %.4g m/s\n",
+                m.material().name.c_str(), std::string(m.info().name).c_str(),
+                m.material().youngs_modulus, m.wave_speed(),
+                std::sqrt(m.shear_modulus() / m.material().density));
   const double dt = sim.allowed_time_step();
   std::printf("time step: %.4g s\n", dt);
   // One timed step for the estimate of the run's wall time.

@@ -4,7 +4,7 @@
 
 #include "engine/core/error.hpp"
 #include "engine/core/tensor.hpp"
-#include "engine/physics/material.hpp"
+#include "engine/materials/model_registry.hpp"
 
 namespace iksph {
 
@@ -33,12 +33,13 @@ inline Mat3 confining_stress(Real pressure) {
 // The density and deviatoric stress that give the total stress sigma with the material's
 // linear equation of state: p = -tr(sigma)/3, rho = rho0 (1 + p / K), tau = sigma + p I.
 template <int D>
-void write_total_stress(const Mat3& sigma, const Material& m, Real& density, Real* tau) {
-  if (m.eos != EquationOfState::linear)
-    throw InputError("material '" + m.name +
-                     "': prescribed stresses need the linear equation of state");
+void write_total_stress(const Mat3& sigma, const ConstitutiveModel& m, Real& density, Real* tau) {
+  const ElasticResponse& e = m.elastic();
+  if (e.gruneisen_law)
+    throw InputError("material '" + m.material().name + "' (model '" + std::string(m.info().name) +
+                     "'): prescribed stresses need a linear pressure law");
   const Real p = -sigma.trace() / 3;
-  density = m.density * (1 + p / m.bulk_modulus());
+  density = e.rest_density * (1 + p / e.bulk);
   store_deviatoric<D>(sigma + p * Mat3::Identity(), tau);
 }
 

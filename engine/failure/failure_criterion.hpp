@@ -11,7 +11,6 @@
 #include <numbers>
 
 #include "engine/core/tensor.hpp"
-#include "engine/physics/material.hpp"
 
 namespace iksph {
 
@@ -41,10 +40,11 @@ inline Vec<3> principal_stresses_plane(const Mat3& sigma) {
 // per particle per step).
 struct Strength {
   Real tensile, cohesion_cos_phi, sin_phi;
-  explicit Strength(const Material& m)
-      : tensile(m.tensile_strength),
-        cohesion_cos_phi(m.cohesion * std::cos(m.friction_angle_deg * std::numbers::pi / 180)),
-        sin_phi(std::sin(m.friction_angle_deg * std::numbers::pi / 180)) {}
+  // sigma_t and c in Pa (infinite: never), phi in degrees.
+  Strength(Real tensile_strength, Real cohesion, Real friction_angle_deg)
+      : tensile(tensile_strength),
+        cohesion_cos_phi(cohesion * std::cos(friction_angle_deg * std::numbers::pi / 180)),
+        sin_phi(std::sin(friction_angle_deg * std::numbers::pi / 180)) {}
 };
 
 inline FailureMode failure_mode(const Mat3& sigma, const Strength& strength, bool plane = false) {
@@ -55,10 +55,6 @@ inline FailureMode failure_mode(const Mat3& sigma, const Strength& strength, boo
   const Real centre = (major + minor) / 2;
   if (radius >= strength.cohesion_cos_phi + centre * strength.sin_phi) return FailureMode::shear;
   return FailureMode::intact;
-}
-
-inline FailureMode failure_mode(const Mat3& sigma, const Material& m, bool plane = false) {
-  return failure_mode(sigma, Strength(m), plane);
 }
 
 }  // namespace iksph

@@ -14,9 +14,7 @@
 // prepare() before it takes the pairs; any other functor takes them as they are, except one
 // that tests its candidates itself (CandidateRangeFn), which gets the same ranges of
 // candidates in the same order instead. So no functor may move particles.
-//
-// for_each_neighbour visits every ordered pair (i, j), i != j, and fn writes particle i only.
-// Both return the number of pairs within the support they found (for a functor called pair by
+// It returns the number of pairs within the support it found (for a functor called pair by
 // pair, the number of calls).
 #pragma once
 
@@ -264,43 +262,6 @@ std::size_t for_each_pair(const CellGrid<D>& grid, const PositionView<D>& pos, R
     detail::AsBatched<D, std::remove_reference_t<decltype(acc)>> as_batched{acc};
     return batched(as_batched);
   }
-}
-
-template <int D, class PairFn>
-std::size_t for_each_neighbour(const CellGrid<D>& grid, const PositionView<D>& pos, Real radius,
-                               PairFn&& fn) {
-  const Real r2max = radius * radius;
-  const IVec<D> dims = grid.dims();
-  std::size_t calls = 0;
-#pragma omp parallel for schedule(dynamic, 16) reduction(+ : calls)
-  for (Index cell = 0; cell < grid.cell_count(); ++cell) {
-    if (grid.begin(cell) == grid.end(cell)) continue;
-    const IVec<D> c = grid.cell_coords(cell);
-    constexpr int stencil = D == 2 ? 9 : 27;
-    for (int k = 0; k < stencil; ++k) {
-      IVec<D> other;
-      int code = k;
-      for (int d = 0; d < D; ++d) {
-        other[d] = c[d] + code % 3 - 1;
-        code /= 3;
-      }
-      if ((other.array() < 0).any() || (other.array() >= dims.array()).any()) continue;
-      const Index b = grid.linear(other);
-      for (Index i = grid.begin(cell); i < grid.end(cell); ++i) {
-        const Vec<D> xi = pos[i];
-        for (Index j = grid.begin(b); j < grid.end(b); ++j) {
-          if (j == i) continue;
-          const Vec<D> xij = xi - pos[j];
-          const Real r2 = xij.squaredNorm();
-          if (r2 < r2max) {
-            fn(i, j, xij, r2);
-            ++calls;
-          }
-        }
-      }
-    }
-  }
-  return calls;
 }
 
 }  // namespace iksph

@@ -1,11 +1,12 @@
 // The distance test of the batched traversal (pair_loop.hpp): of a range of candidates j,
-// keep those within the support of particle i, in order. About three candidates are tested
-// for each pair kept, so this loop is a sixth of the pair phase when done one candidate at a
-// time; with AVX-512 (2D, double) it tests eight at once and packs the kept ones with one
-// compress instruction per array into a register, stored whole (hence the slack: the
-// compress-to-memory form is microcoded and slow on AMD's cores), perf/RESULTS.md. Both
-// forms compute r^2 as dx^2 + dy^2 (two products, one sum, no fused multiply-add) and keep
-// the same candidates in the same order, so the results are the same to the bit
+// keep those within the support of particle i, in order. The candidates come from whole
+// neighbouring cells, so most of them lie outside the support and the test runs several
+// times for each pair kept; done one candidate at a time it is a visible share of the pair
+// phase (perf/RESULTS.md). With AVX-512 (2D, double) it tests eight at once and packs the
+// kept ones with one compress instruction per array into a register, stored whole (hence the
+// slack: the compress-to-memory form is slow on some cores). Both forms compute r^2 as
+// dx^2 + dy^2 (two products, one sum, no fused multiply-add) and keep the same candidates in
+// the same order, so the results are the same to the bit
 // (tests/unit/neighbours/test_pair_loop.cpp). The scalar form is Eigen's squaredNorm, which
 // rounds that way when Eigen vectorises the 2-vector (one packet product, one horizontal
 // sum); without Eigen's vectorisation GCC may fuse it, so the vector form is then not used.

@@ -1,6 +1,7 @@
 // The field catalogue: every per-particle array the engine can hold, with its unit, its shape
 // and whether it persists across steps. Persistent fields are carried through the cell sort;
-// derived ones (rates, pressure) are recomputed each step, so the sort only resizes them.
+// derived ones (the mid-step state, the pair loop's inputs) are recomputed each step, so the
+// sort only resizes them.
 #pragma once
 
 #include <array>
@@ -10,7 +11,7 @@
 namespace iksph {
 
 enum class Field : int {
-  // always present
+  // in every store
   id,
   material,
   role,
@@ -18,9 +19,11 @@ enum class Field : int {
   velocity,
   density,
   mass,
-  // present when an effect asks for them
+  // in every simulation (the step's own state)
   initial_position,
   deviatoric_stress,
+  // present when a module or a material model declares them (engine/modules, engine/materials)
+  // or the bodies need them (fixed_axes: rollers)
   energy,
   failure_mark,
   failure_mode,
@@ -40,7 +43,6 @@ enum class Field : int {
   specific_stress,
   velocity_gradient,
   gradient_moment,
-  pressure,
   sound_speed,
   artificial_stress,
   count
@@ -99,7 +101,6 @@ inline constexpr std::array<FieldInfo, kFieldCount> kFieldCatalogue{{
      false},
     // inverse of M_i = -sum_j V_j x_ij (x) g_ij, the kernel's moment matrix (gradient_correction)
     {Field::gradient_moment, "gradient_moment", "-", FieldType::real, FieldShape::symmetric, false},
-    {Field::pressure, "pressure", "Pa", FieldType::real, FieldShape::scalar, false},
     {Field::sound_speed, "sound_speed", "m/s", FieldType::real, FieldShape::scalar, false},
     {Field::artificial_stress, "artificial_stress", "m^5/(kg s^2)", FieldType::real,
      FieldShape::symmetric, false},

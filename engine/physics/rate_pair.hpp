@@ -14,8 +14,8 @@
 
 #include "engine/core/tensor.hpp"
 #include "engine/kernels/cubic_spline.hpp"
+#include "engine/modules/registry.hpp"
 #include "engine/neighbours/pair_functor.hpp"
-#include "engine/physics/effects.hpp"
 
 namespace iksph {
 
@@ -144,8 +144,7 @@ struct RatePair {
   }
 
   // a g as scalar sums: Eigen's packet product loads a's columns as vectors right after a was
-  // built element by element, and that store-to-load forwarding stalls (measured: a seventh of
-  // the pair time on the pit).
+  // built element by element, and that store-to-load forwarding stalls (perf/RESULTS.md).
   static Vec<D> times(const Mat<D>& a, const Vec<D>& g) {
     Vec<D> out;
     for (int p = 0; p < D; ++p) {
@@ -167,8 +166,8 @@ struct RatePair {
       }
     if constexpr (Terms::viscosity) {
       // Only approaching pairs are damped: mu = 0 for the others. Without a branch: once a body
-      // moves, the sign of v_ij . x_ij no longer follows the lattice, a branch on it mispredicts
-      // and cost the pit's later stages a quarter of their pair time (perf/RESULTS.md).
+      // moves, the sign of v_ij . x_ij no longer follows the lattice and a branch on it
+      // mispredicts (perf/RESULTS.md).
       const Real vx = std::min(vij.dot(xij), Real(0));
       // mu = h vx / (r2 + 0.01 h^2) and the division by the mean density share one
       // reciprocal: divisions are much of a pair's cost.

@@ -3,10 +3,10 @@
 // partners of a range are adjacent in memory), tests the distance in vector lanes and works
 // out the terms of the pairs within the support, masked, with no gathering of the pairs
 // first. Partner j's inputs come in with one load per array for eight candidates and its sums
-// go back with one masked store; gathers and scatters, which take some 0.6 ns an element on
-// this machine (as long as the scalar loads they would replace), are never used
-// (perf/RESULTS.md). Only about a quarter of the lanes hold a pair, yet the pit's pair phase
-// takes 0.6 of the time of RatePair's, whose cost was its ~110 scalar instructions a pair.
+// go back with one masked store; gathers and scatters are never used, because they cost as
+// much as the scalar loads they would replace. Many lanes hold a candidate outside the
+// support, yet the pair phase is faster than RatePair's scalar terms, whose cost is their
+// instruction count a pair; the measurements are in perf/RESULTS.md.
 //
 // The per-pair values round a little unlike RatePair's (fused multiply-adds, r / r^2), and
 // i's sums build up in lanes and are added across the lanes at flush; the pairs are the same

@@ -1,6 +1,8 @@
-// A scene as a plain struct: what a scene file says, with every default filled in. Parsing
-// (scene_parser.hpp) fills it and validates it; build_simulation (scene_build.hpp) turns it
-// into particles and a Simulation. Vectors have `dimension` components.
+// A scene as a plain struct: what a scene file says, with every default filled in, and
+// nothing more: the walls' stiffness ratio and a body's `surround` are applied when the scene
+// is built (scene_bodies.hpp, scene_build.hpp), not when it is read. Parsing (scene_parser.hpp)
+// fills and validates it; build_simulation turns it into particles and a Simulation. Vectors
+// have `dimension` components.
 #pragma once
 
 #include <array>
@@ -8,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/physics/effects.hpp"
-#include "engine/physics/material.hpp"
+#include "engine/materials/model_registry.hpp"
+#include "engine/modules/registry.hpp"
 #include "engine/sim/parameters.hpp"
 
 namespace iksph {
@@ -48,6 +50,12 @@ struct SceneWalls {
   double stiffness_ratio = 10;
 };
 
+// A body's `surround`: the stress-boundary layers, then the fixed ones, laid around its box.
+struct SceneSurround {
+  int stress_layers = 5, fixed_layers = 1;
+  SceneStress stress;
+};
+
 struct SceneBody {
   std::string name;
   std::string material;  // a material's name
@@ -58,6 +66,7 @@ struct SceneBody {
   std::vector<int> fixed_axes;   // rollers: velocity components held at zero
   std::optional<CantileverMode> cantilever_mode;
   std::optional<SceneStress> stress;  // stress-boundary bodies only
+  std::optional<SceneSurround> surround;
 };
 
 // How a stage ends: after a number of steps, at a physical time, or once the kinetic energy
@@ -66,7 +75,7 @@ struct SceneStage {
   std::string name;
   long steps = 0;
   double duration = 0;                // s
-  double equilibrium = 0;             // fraction of the stage's peak kinetic energy
+  double equilibrium = 0;             // fraction of the stage's peak kinetic energy, > 0
   long max_steps = 0;                 // bound on an equilibrium stage
   bool damping = false;               // velocity damping during this stage
   std::vector<std::string> excavate;  // parts removed at the stage's start
@@ -86,7 +95,8 @@ struct SceneOutput {
 
 struct Scene {
   std::string name;
-  std::string source;  // the file it came from
+  std::string source;    // the file it came from
+  std::string resolved;  // the scene as TOML with every default filled in (scene.resolved.toml)
   int dimension = 2;
   double spacing = 0;  // dx, m
   double smoothing_ratio = 1.3;

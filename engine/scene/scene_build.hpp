@@ -1,9 +1,11 @@
-// Turns a validated scene into particles and a Simulation of its dimension.
+// Turns a validated scene into particles and a Simulation of its dimension: the bodies with
+// their surrounds' layers (scene_bodies.hpp), the materials with the walls' ratio applied.
 #pragma once
 
 #include "engine/boundaries/stress_state.hpp"
 #include "engine/excavation/killing.hpp"
 #include "engine/scene/scene.hpp"
+#include "engine/scene/scene_bodies.hpp"
 #include "engine/scene/scene_parser.hpp"
 #include "engine/sim/initial_conditions.hpp"
 #include "engine/sim/lattice_fill.hpp"
@@ -28,11 +30,12 @@ template <int D>
 ParticleStore<D> build_particles(const Scene& scene) {
   ParticleStore<D> store;
   store.reserve(static_cast<Index>(estimated_particle_count(scene)));
+  const std::vector<SceneBody> bodies = expanded_bodies(scene);
   bool rollers = false;
-  for (const auto& b : scene.bodies)
+  for (const auto& b : bodies)
     rollers = rollers || !b.fixed_axes.empty();
   if (rollers) store.enable(Field::fixed_axes);
-  for (const auto& b : scene.bodies) {
+  for (const auto& b : bodies) {
     const Index first = store.size();
     const Material& m = scene.materials[b.material_index];
     fill_box(store, to_box<D>(b.box), scene.spacing,
@@ -99,17 +102,20 @@ void apply_initial_stress(ParticleStore<D>& store, const Scene& scene) {
   if (!scene.geostatic && !boundaries) return;
   store.enable(Field::deviatoric_stress);
   if (boundaries) store.enable(Field::prescribed_stress);
+  const std::vector<Material> materials = built_materials(scene);
+  std::vector<ConstitutiveModel> models(materials.begin(), materials.end());
   // Which body each particle came from: bodies fill in order.
   Index first = 0;
-  for (const auto& b : scene.bodies) {
-    const Material& m = scene.materials[b.material_index];
+  for (const auto& b : expanded_bodies(scene)) {
+    const Material& m = materials[b.material_index];
     const Index count = static_cast<Index>(lattice_counts(to_box<D>(b.box), scene.spacing).prod());
     for (Index i = first; i < first + count; ++i) {
       const Real height = store.position_of(i)[D - 1];
       Real tau[ND];
       if (scene.geostatic && scene.geostatic->initial) {
         Real rho = 0;
-        write_total_stress<D>(scene_geostatic_stress<D>(scene, m, height), m, rho, tau);
+        write_total_stress<D>(scene_geostatic_stress<D>(scene, m, height), models[b.material_index],
+                              rho, tau);
         store.real(Field::density)[i] = rho;
         for (int k = 0; k < ND; ++k)
           store.real(Field::deviatoric_stress, k)[i] = tau[k];
@@ -148,8 +154,8 @@ Simulation<D> build_simulation(const Scene& scene) {
   ParticleStore<D> store = build_particles<D>(scene);
   apply_initial_stress(store, scene);
   assign_parts(store, scene);
-  Simulation<D> sim(std::move(store), scene.materials, scene.effects, build_parameters<D>(scene),
-                    to_box<D>(scene.domain));
+  Simulation<D> sim(std::move(store), built_materials(scene), scene.effects,
+                    build_parameters<D>(scene), to_box<D>(scene.domain));
   std::vector<CrackOf<D>> cracks;
   for (const auto& c : scene.cracks) {
     if constexpr (D == 2) {

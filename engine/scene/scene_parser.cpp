@@ -1,75 +1,35 @@
+// Reads a scene against the declarations of its keys (the skeleton's in scene_keys.hpp, the
+// modules' beside their code, the material models' in theirs) and checks what the keys say
+// together: names that refer to each other, geometry inside the domain, bodies that do not
+// overlap, effects that data needs. Every mistake is collected; the scene is refused with all
+// of them at once. A check that needs a value read with a mistake is skipped, so one mistake
+// is reported once and not again through what depends on it.
 #include "engine/scene/scene_parser.hpp"
 
 #include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
-#include "engine/boundaries/boundary_layers.hpp"
 #include "engine/cracks/crack_filter.hpp"
+#include "engine/materials/model_registry.hpp"
+#include "engine/scene/key_table.hpp"
+#include "engine/scene/scene_bodies.hpp"
 #include "engine/scene/scene_text.hpp"
+#include "engine/scene/scene_writer.hpp"
 #include "engine/scene/toml_reader.hpp"
 
 namespace iksph {
 
 namespace {
 
-const std::vector<std::string> kRoles{"solid", "wall", "fixed", "stress_boundary"};
-const std::vector<std::string> kAxes{"x", "y", "z"};
-
-Role role_from(const std::string& name) {
-  if (name == "wall") return Role::wall;
-  if (name == "fixed") return Role::fixed;
-  if (name == "stress_boundary") return Role::stress_boundary;
-  return Role::solid;
-}
-
-Material read_material(const TomlReader& r) {
-  Material m;
-  m.name = r.string("name");
-  m.density = r.number("density");
-  r.require("density", m.density > 0, m.density, "> 0 (kg/m^3)");
-  const std::string eos = r.choice("eos", "linear", {"linear", "mie_gruneisen"});
-  m.eos = eos == "linear" ? EquationOfState::linear : EquationOfState::mie_gruneisen;
-  m.youngs_modulus = r.number("youngs_modulus");
-  r.require("youngs_modulus", m.youngs_modulus > 0, m.youngs_modulus, "> 0 (Pa)");
-  m.poisson_ratio = r.number("poisson_ratio");
-  r.require("poisson_ratio", m.poisson_ratio > -1 && m.poisson_ratio < 0.5, m.poisson_ratio,
-            "in (-1, 0.5)");
-  if (m.eos == EquationOfState::mie_gruneisen) {
-    m.gruneisen_c0 = r.number("c0");
-    r.require("c0", m.gruneisen_c0 > 0, m.gruneisen_c0, "> 0 (m/s)");
-    m.gruneisen_s = r.number("s");
-    r.require("s", m.gruneisen_s >= 1, m.gruneisen_s, ">= 1");
-    m.gruneisen_gamma = r.number("gamma");
-    r.require("gamma", m.gruneisen_gamma >= 0, m.gruneisen_gamma, ">= 0");
-  }
-  const double inf = std::numeric_limits<double>::infinity();
-  if (r.has("cohesion")) {
-    m.cohesion = r.number("cohesion");
-    r.require("cohesion", m.cohesion >= 0, m.cohesion, ">= 0 (Pa)");
-  } else {
-    m.cohesion = inf;
-  }
-  m.friction_angle_deg = r.number("friction_angle", 0);
-  r.require("friction_angle", m.friction_angle_deg >= 0 && m.friction_angle_deg < 90,
-            m.friction_angle_deg, "in [0, 90) degrees");
-  if (r.has("tensile_strength")) {
-    m.tensile_strength = r.number("tensile_strength");
-    r.require("tensile_strength", m.tensile_strength >= 0, m.tensile_strength, ">= 0 (Pa)");
-  } else {
-    m.tensile_strength = inf;
-  }
-  r.reject_unknown_keys();
-  return m;
-}
-
-SceneBox read_box(const TomlReader& r, int dim) {
-  SceneBox b{r.vector("lower", dim), r.vector("upper", dim)};
-  for (int d = 0; d < dim; ++d)
-    if (!(b.upper[d] > b.lower[d])) r.fail("upper", "must exceed lower in every component");
-  r.reject_unknown_keys();
-  return b;
+// The key of a table by name; the declarations are the only place a key's details live.
+const KeySpec& key(KeySpecs group, std::string_view name) {
+  for (const auto& k : group)
+    if (k.name == name) return k;
+  throw InternalError("no declaration of key '" + std::string(name) + "'");
 }
 
 bool inside(const SceneBox& inner, const SceneBox& outer) {
@@ -85,212 +45,276 @@ bool overlap(const SceneBox& a, const SceneBox& b, double tolerance) {
   return true;
 }
 
-// A body's `surround`: the stress-boundary layers, then the fixed ones, laid around its box.
-struct SceneSurround {
-  int stress_layers = 5, fixed_layers = 1;
-  SceneStress stress;
+// Counts the mistakes made since it was made: a check that needs what was read skips when any.
+class Clean {
+ public:
+  explicit Clean(const SceneErrors& errors) : errors_(errors), before_(errors.size()) {}
+  bool operator()() const { return errors_.size() == before_; }
+
+ private:
+  const SceneErrors& errors_;
+  std::size_t before_;
 };
 
-SceneStress read_stress(const TomlReader& r, const TomlReader& st, const Scene& scene,
-                        std::string_view key) {
+SceneBox read_box(const TomlReader& r, const KeySpec& k, int dim) {
+  auto [lower, upper] = r.box(k, dim);
+  return SceneBox{std::move(lower), std::move(upper)};
+}
+
+Material read_material(const TomlReader& r) {
+  Material m;
+  m.name = r.string(key(kMaterialKeys, "name"));
+  m.model = r.string(key(kMaterialKeys, "model"));
+  m.density = r.number(key(kMaterialKeys, "density"));
+  const ModelInfo* model = find_model(m.model);
+  if (!model) {
+    if (r.has("model")) r.fail("model", "must be one of: " + model_names());
+    return m;
+  }
+  for (const KeySpec& k : model->keys) {
+    if (k.optional() && !r.has(k)) continue;
+    const double v = r.number(k);
+    if (k.name == "youngs_modulus") {
+      m.youngs_modulus = v;
+    } else if (k.name == "poisson_ratio") {
+      m.poisson_ratio = v;
+    } else {
+      m.set(std::string(k.name), v);
+    }
+  }
+  // A key of another model is named as such; anything else is unknown.
+  for (const std::string& name : r.keys()) {
+    if (declares(kMaterialKeys, name) || declares(model->keys, name)) continue;
+    std::string owner;
+    for (const ModelInfo& other : MaterialModels::infos)
+      if (owner.empty() && declares(other.keys, name)) owner = other.name;
+    if (!owner.empty())
+      r.fail(name, "is a key of model '" + owner + "', not of '" + m.model +
+                       "' (its keys: " + key_names(model->keys) + ")");
+    else
+      r.fail(name, "unknown key; known here: " + key_names(kMaterialKeys) + ", " +
+                       key_names(model->keys));
+  }
+  return m;
+}
+
+SceneStress read_stress(const TomlReader& owner, const TomlReader& st, KeySpecs keys,
+                        const Scene& scene, std::string_view name) {
   SceneStress stress;
-  stress.geostatic = st.boolean("geostatic", false);
-  stress.pressure = st.number("pressure", 0);
+  stress.geostatic = st.boolean(key(keys, "geostatic"));
+  if (st.has("pressure")) stress.pressure = st.number(key(keys, "pressure"));
   if (stress.geostatic == st.has("pressure"))
-    r.fail(key, "give either pressure = P (Pa, compression positive) or geostatic = true");
+    owner.fail(name, "give either pressure = P (Pa, compression positive) or geostatic = true");
   if (stress.geostatic && !scene.geostatic)
-    r.fail(key, "geostatic = true needs the scene's [geostatic] table");
+    owner.fail(name, "geostatic = true needs the scene's [geostatic] table");
   return stress;
 }
 
 std::optional<SceneSurround> read_surround(const TomlReader& r, const Scene& scene, Role role) {
-  const TomlReader t = r.table("surround");
+  const KeySpecs keys = keys_of("bodies.surround");
   if (!r.has("surround")) return std::nullopt;
+  const TomlReader t = r.table(key(kStressBoundaryKeys, "surround"));
   if (role != Role::solid && role != Role::wall)
     r.fail("surround", "lays boundary layers around a solid or wall body only");
   SceneSurround s;
-  s.stress_layers = static_cast<int>(t.integer("stress_layers", 5));
-  t.require("stress_layers", s.stress_layers >= 1, s.stress_layers, ">= 1 (the source uses 5)");
-  s.fixed_layers = static_cast<int>(t.integer("fixed_layers", 1));
-  t.require("fixed_layers", s.fixed_layers >= 1, s.fixed_layers, ">= 1");
-  s.stress = read_stress(r, t, scene, "surround");
-  t.reject_unknown_keys();
+  s.stress_layers = static_cast<int>(t.integer(key(keys, "stress_layers")));
+  s.fixed_layers = static_cast<int>(t.integer(key(keys, "fixed_layers")));
+  s.stress = read_stress(r, t, keys, scene, "surround");
+  t.reject_unknown_keys({keys});
   return s;
 }
 
-constexpr const char* kSideNames[3][2] = {{"left", "right"}, {"front", "back"}, {"bottom", "top"}};
+std::optional<CantileverMode> read_cantilever_mode(const TomlReader& r) {
+  if (!r.has("cantilever_mode")) return std::nullopt;
+  const KeySpecs keys = keys_of("bodies.cantilever_mode");
+  const TomlReader t = r.table(key(kBodyKeys, "cantilever_mode"));
+  CantileverMode c;
+  c.root = t.number(key(keys, "root"));
+  c.length = t.number(key(keys, "length"));
+  c.tip_speed = t.number(key(keys, "tip_speed"));
+  t.reject_unknown_keys({keys});
+  return c;
+}
 
-// The bodies a `surround` stands for, named after the body and the side they lie on.
-template <int D>
-std::vector<SceneBody> surrounding_bodies(const SceneBody& body, const SceneSurround& s,
-                                          double dx) {
-  Box<D> box;
-  for (int d = 0; d < D; ++d)
-    box.lower[d] = body.box.lower[d], box.upper[d] = body.box.upper[d];
-  std::vector<SceneBody> out;
-  for (const auto& layer : layers_around_box<D>(box, dx, s.stress_layers, s.fixed_layers)) {
-    SceneBody b;
-    const bool stress = layer.role == Role::stress_boundary;
-    const int axis_name = D == 2 && layer.axis == 1 ? 2 : layer.axis;
-    b.name = body.name + ": " + (stress ? "stress " : "fixed ") + kSideNames[axis_name][layer.side];
-    b.material = body.material;
-    b.material_index = body.material_index;
-    b.role = layer.role;
-    for (int d = 0; d < D; ++d) {
-      b.box.lower.push_back(layer.box.lower[d]);
-      b.box.upper.push_back(layer.box.upper[d]);
-    }
-    b.velocity.assign(D, 0.0);
-    if (stress) b.stress = s.stress;
-    out.push_back(b);
-  }
-  return out;
+Role role_from(const std::string& name) {
+  if (name == "wall") return Role::wall;
+  if (name == "fixed") return Role::fixed;
+  if (name == "stress_boundary") return Role::stress_boundary;
+  return Role::solid;
 }
 
 SceneBody read_body(const TomlReader& r, const Scene& scene) {
+  const KeySpecs body_keys = keys_of("bodies");
+  const KeySpecs stress_keys = keys_of("bodies.stress");
   SceneBody b;
   const int dim = scene.dimension;
-  b.name = r.string("name");
-  b.material = r.string("material");
+  b.name = r.string(key(body_keys, "name"));
+  b.material = r.string(key(body_keys, "material"));
   b.material_index = -1;
   for (std::size_t k = 0; k < scene.materials.size(); ++k)
     if (scene.materials[k].name == b.material) b.material_index = static_cast<int>(k);
-  if (b.material_index < 0) r.fail("material", "names no material of the scene");
-  b.role = role_from(r.choice("role", "solid", kRoles));
-  TomlReader box = r.table("box");
-  if (!r.has("box")) r.fail_here("missing required key '" + r.path() + ".box'");
-  b.box = read_box(box, dim);
-  if (!inside(b.box, scene.domain)) r.fail("box", "lies (partly) outside the scene's domain");
-  b.velocity = r.vector("velocity", dim, std::vector<double>(dim, 0.0));
-  for (const auto& axis : r.strings("fixed_axes")) {
-    const auto it = std::find(kAxes.begin(), kAxes.begin() + dim, axis);
-    if (it == kAxes.begin() + dim)
+  if (b.material_index < 0 && r.has("material") && !b.material.empty())
+    r.fail("material", "names no material of the scene");
+  b.role = role_from(r.string(key(body_keys, "role")));
+  const Clean box_clean(r.errors());
+  b.box = read_box(r, key(body_keys, "box"), dim);
+  if (box_clean() && !inside(b.box, scene.domain))
+    r.fail("box", "lies (partly) outside the scene's domain");
+  b.velocity = r.vector(key(body_keys, "velocity"), dim);
+  static const char* const axes[] = {"x", "y", "z"};
+  for (const auto& axis : r.strings(key(body_keys, "fixed_axes"))) {
+    const auto it = std::find(axes, axes + dim, axis);
+    if (it == axes + dim) {
       r.fail("fixed_axes", "axes are x, y" + std::string(dim == 3 ? ", z" : ""));
-    b.fixed_axes.push_back(static_cast<int>(it - kAxes.begin()));
+      break;
+    }
+    b.fixed_axes.push_back(static_cast<int>(it - axes));
   }
   if (r.has("stress")) {
     if (b.role != Role::stress_boundary)
       r.fail("stress", "is for bodies of role 'stress_boundary'");
-    const TomlReader st = r.table("stress");
-    b.stress = read_stress(r, st, scene, "stress");
-    st.reject_unknown_keys();
-  } else {
-    r.table("stress");
-    if (b.role == Role::stress_boundary) r.fail_here("a stress_boundary body needs 'stress'");
+    const TomlReader st = r.table(key(body_keys, "stress"));
+    b.stress = read_stress(r, st, stress_keys, scene, "stress");
+    st.reject_unknown_keys({stress_keys});
+  } else if (b.role == Role::stress_boundary) {
+    r.fail_here("a stress_boundary body needs 'stress'");
   }
-  if (r.has("cantilever_mode")) {
-    const TomlReader mode = r.table("cantilever_mode");
-    CantileverMode c;
-    c.root = mode.number("root");
-    c.length = mode.number("length");
-    mode.require("length", c.length > 0, c.length, "> 0 (m)");
-    c.tip_speed = mode.number("tip_speed");
-    mode.reject_unknown_keys();
-    b.cantilever_mode = c;
-  } else {
-    r.table("cantilever_mode");  // a known key, absent here
-  }
-  r.table("surround");  // a known key, read by read_surround
-  r.reject_unknown_keys();
+  b.cantilever_mode = read_cantilever_mode(r);
+  b.surround = read_surround(r, scene, b.role);
+  r.reject_unknown_keys({body_keys});
   return b;
 }
 
 SceneStage read_stage(const TomlReader& r) {
   SceneStage s;
-  s.name = r.string("name");
-  s.steps = r.integer("steps", 0);
-  s.duration = r.number("time", 0);
-  s.equilibrium = r.number("equilibrium", 0);
-  s.max_steps = r.integer("max_steps", 1000000);
-  s.damping = r.boolean("damping", false);
+  s.name = r.string(key(kStageKeys, "name"));
+  if (r.has("steps")) s.steps = r.integer(key(kStageKeys, "steps"));
+  if (r.has("time")) s.duration = r.number(key(kStageKeys, "time"));
+  if (r.has("equilibrium")) s.equilibrium = r.number(key(kStageKeys, "equilibrium"));
+  s.max_steps = r.integer(key(kStageKeys, "max_steps"));
+  s.damping = r.boolean(key(kStageKeys, "damping"));
   const int ends =
       (r.has("steps") ? 1 : 0) + (r.has("time") ? 1 : 0) + (r.has("equilibrium") ? 1 : 0);
   if (ends != 1) r.fail_here("a stage ends by exactly one of 'steps', 'time' or 'equilibrium'");
-  r.require("steps", s.steps >= 0, s.steps, ">= 0");
-  r.require("time", s.duration >= 0, s.duration, ">= 0 (s)");
-  r.require("equilibrium", s.equilibrium >= 0 && s.equilibrium < 1, s.equilibrium, "in [0, 1)");
-  r.require("max_steps", s.max_steps > 0, s.max_steps, "> 0");
-  s.excavate = r.strings("excavate");
-  r.reject_unknown_keys();
+  s.excavate = r.strings(key(kStageKeys, "excavate"));
+  r.reject_unknown_keys({kStageKeys});
   return s;
 }
 
 SceneExcavation read_excavation(const TomlReader& r, const Scene& scene) {
+  const KeySpecs keys = keys_of("excavation");
   SceneExcavation e;
-  e.name = r.string("name");
+  e.name = r.string(key(keys, "name"));
+  const Clean clean(r.errors());
   if (scene.dimension == 2) {
-    e.polygon = r.points("polygon", 2);
-    if (e.polygon.size() < 3) r.fail("polygon", "needs at least 3 vertices");
-    SceneBox bounds{{e.polygon[0][0], e.polygon[0][1]}, {e.polygon[0][0], e.polygon[0][1]}};
-    for (const auto& v : e.polygon)
-      for (int d = 0; d < 2; ++d) {
-        bounds.lower[d] = std::min(bounds.lower[d], v[d]);
-        bounds.upper[d] = std::max(bounds.upper[d], v[d]);
-      }
-    if (!inside(bounds, scene.domain))
-      r.fail("polygon", "lies (partly) outside the scene's domain");
+    if (!r.has("polygon")) r.fail_here("missing required key '" + r.path() + ".polygon'");
+    e.polygon = r.points(key(keys, "polygon"), 2);
+    if (clean() && e.polygon.size() < 3) r.fail("polygon", "needs at least 3 vertices");
+    if (clean()) {
+      SceneBox bounds{e.polygon[0], e.polygon[0]};
+      for (const auto& v : e.polygon)
+        for (int d = 0; d < 2; ++d) {
+          bounds.lower[d] = std::min(bounds.lower[d], v[d]);
+          bounds.upper[d] = std::max(bounds.upper[d], v[d]);
+        }
+      if (!inside(bounds, scene.domain))
+        r.fail("polygon", "lies (partly) outside the scene's domain");
+    }
+    if (r.has("box")) r.fail("box", "is for 3D parts; a 2D part is a polygon");
   } else {
-    e.box = read_box(r.table("box"), 3);
-    if (!inside(e.box, scene.domain)) r.fail("box", "lies (partly) outside the scene's domain");
+    if (!r.has("box")) r.fail_here("missing required key '" + r.path() + ".box'");
+    e.box = read_box(r, key(keys, "box"), 3);
+    if (clean() && !inside(e.box, scene.domain))
+      r.fail("box", "lies (partly) outside the scene's domain");
+    if (r.has("polygon")) r.fail("polygon", "is for 2D parts; a 3D part is a box");
   }
-  r.reject_unknown_keys();
+  r.reject_unknown_keys({keys});
   return e;
 }
 
+std::vector<std::vector<double>> read_crack(const TomlReader& c, const Scene& scene) {
+  const KeySpecs keys = keys_of("cracks");
+  const Clean clean(c.errors());
+  std::vector<std::vector<double>> crack;
+  if (scene.dimension == 2) {
+    for (const char* end : {"from", "to"})
+      if (!c.has(end)) c.fail_here("missing required key '" + c.path() + "." + end + "'");
+    crack = {c.vector(key(keys, "from"), 2), c.vector(key(keys, "to"), 2)};
+    if (clean() && crack[0] == crack[1]) c.fail("to", "must differ from 'from'");
+    if (clean())
+      for (const auto& end : crack)
+        if (!inside(SceneBox{end, end}, scene.domain)) {
+          c.fail("from", "the crack leaves the domain");
+          break;
+        }
+  } else {
+    if (!c.has("polygon")) c.fail_here("missing required key '" + c.path() + ".polygon'");
+    crack = c.points(key(keys, "polygon"), 3);
+    std::vector<Vec<3>> vertices;
+    for (const auto& v : crack) {
+      if (!inside(SceneBox{v, v}, scene.domain)) {
+        c.fail("polygon", "the crack leaves the domain");
+        break;
+      }
+      vertices.emplace_back(v[0], v[1], v[2]);
+    }
+    if (clean()) {
+      try {
+        (void)make_crack_polygon(vertices);
+      } catch (const InputError& e) {
+        c.fail("polygon", e.what());
+      }
+    }
+  }
+  c.reject_unknown_keys({keys});
+  return crack;
+}
+
 void read_physics(const TomlReader& r, Scene& scene) {
-  scene.gravity = r.vector("gravity", scene.dimension, std::vector<double>(scene.dimension, 0.0));
-  const TomlReader visc = r.table("viscosity");
-  scene.viscosity_alpha = visc.number("alpha", 1.0);
-  scene.viscosity_beta = visc.number("beta", 1.0);
-  visc.require("alpha", scene.viscosity_alpha >= 0, scene.viscosity_alpha, ">= 0");
-  visc.require("beta", scene.viscosity_beta >= 0, scene.viscosity_beta, ">= 0");
-  visc.reject_unknown_keys();
-  const TomlReader art = r.table("artificial_stress");
-  scene.artificial_stress_epsilon = art.number("epsilon", 0.3);
-  scene.artificial_stress_exponent = static_cast<int>(art.integer("exponent", 4));
-  art.require("epsilon",
-              scene.artificial_stress_epsilon >= 0 && scene.artificial_stress_epsilon < 1,
-              scene.artificial_stress_epsilon, "in [0, 1)");
-  art.require("exponent",
-              scene.artificial_stress_exponent >= 1 && scene.artificial_stress_exponent <= 8,
-              scene.artificial_stress_exponent, "in [1, 8]");
-  art.reject_unknown_keys();
-  scene.damping = r.number("damping", 0);
-  r.require("damping", scene.damping >= 0, scene.damping, ">= 0 (1/s)");
-  const std::string coupling = r.choice("coupling", "paper", {"paper", "pairwise"});
-  scene.coupling = coupling == "paper" ? Coupling::paper : Coupling::pairwise;
-  r.reject_unknown_keys();
+  const KeySpecs keys = keys_of("physics");
+  scene.gravity = r.vector(key(keys, "gravity"), scene.dimension);
+  const KeySpecs viscosity_keys = keys_of("physics.viscosity");
+  const TomlReader visc = r.table(key(keys, "viscosity"));
+  scene.viscosity_alpha = visc.number(key(viscosity_keys, "alpha"));
+  scene.viscosity_beta = visc.number(key(viscosity_keys, "beta"));
+  visc.reject_unknown_keys({viscosity_keys});
+  const KeySpecs stress_keys = keys_of("physics.artificial_stress");
+  const TomlReader art = r.table(key(keys, "artificial_stress"));
+  scene.artificial_stress_epsilon = art.number(key(stress_keys, "epsilon"));
+  scene.artificial_stress_exponent = static_cast<int>(art.integer(key(stress_keys, "exponent")));
+  art.reject_unknown_keys({stress_keys});
+  scene.damping = r.number(key(keys, "damping"));
+  scene.coupling =
+      r.string(key(keys, "coupling")) == "pairwise" ? Coupling::pairwise : Coupling::paper;
+  r.reject_unknown_keys({keys});
 }
 
 void read_time_step(const TomlReader& r, Scene& scene) {
   auto& ts = scene.time_step;
-  ts.cfl = r.number("cfl", 0.3);
-  r.require("cfl", ts.cfl > 0 && ts.cfl <= 1, ts.cfl, "in (0, 1]");
-  ts.force = r.number("force", 0.25);
-  r.require("force", ts.force > 0 && ts.force <= 1, ts.force, "in (0, 1]");
-  ts.fixed = r.number("fixed", 0);
-  r.require("fixed", ts.fixed >= 0, ts.fixed, ">= 0 (s; 0: from the criteria)");
-  ts.collapse_fraction = r.number("collapse_fraction", 1e-3);
-  r.require("collapse_fraction", ts.collapse_fraction > 0 && ts.collapse_fraction < 1,
-            ts.collapse_fraction, "in (0, 1)");
-  r.reject_unknown_keys();
+  ts.cfl = r.number(key(kTimeStepKeys, "cfl"));
+  ts.force = r.number(key(kTimeStepKeys, "force"));
+  ts.fixed = r.number(key(kTimeStepKeys, "fixed"));
+  ts.collapse_fraction = r.number(key(kTimeStepKeys, "collapse_fraction"));
+  r.reject_unknown_keys({kTimeStepKeys});
 }
 
 void read_checks(const TomlReader& r, Scene& scene) {
   auto& c = scene.checks;
-  c.max_move = r.number("max_move", 1.0);
-  r.require("max_move", c.max_move > 0, c.max_move, "> 0 (smoothing lengths per step)");
-  c.overlap_fraction = r.number("overlap_fraction", 0.05);
-  r.require("overlap_fraction", c.overlap_fraction >= 0 && c.overlap_fraction < 1,
-            c.overlap_fraction, "in [0, 1) (smoothing lengths; 0: not checked)");
-  c.overlap_every = static_cast<int>(r.integer("overlap_every", 10));
-  r.require("overlap_every", c.overlap_every > 0, c.overlap_every, "> 0 (steps)");
-  r.reject_unknown_keys();
+  c.max_move = r.number(key(kCheckKeys, "max_move"));
+  c.overlap_fraction = r.number(key(kCheckKeys, "overlap_fraction"));
+  c.overlap_every = static_cast<int>(r.integer(key(kCheckKeys, "overlap_every")));
+  r.reject_unknown_keys({kCheckKeys});
+}
+
+void read_output(const TomlReader& r, Scene& scene) {
+  scene.output.frame_every = r.integer(key(kOutputKeys, "frame_every"));
+  scene.output.history_every = r.integer(key(kOutputKeys, "history_every"));
+  r.reject_unknown_keys({kOutputKeys});
 }
 
 // Memory the particle arrays will take, against what the machine has: refused before any
 // allocation. About 60 arrays of 8 bytes each at most.
-void check_size(const Scene& scene, const TomlReader& root) {
+void check_size(const Scene& scene, const TomlReader& meta) {
   const long count = estimated_particle_count(scene);
   const double bytes = static_cast<double>(count) * 60 * 8;
   const double available =
@@ -299,105 +323,99 @@ void check_size(const Scene& scene, const TomlReader& root) {
     std::ostringstream msg;
     msg << "the bodies would hold " << count << " particles, about " << bytes / 1e9
         << " GB, more than this machine's " << available / 1e9 << " GB allow";
-    root.fail("spacing", msg.str());
+    meta.fail("spacing", msg.str());
   }
 }
 
-Scene read_scene(const toml::table& doc, const std::string& source) {
-  Scene scene;
-  scene.source = source;
-  const TomlReader root(doc, "", source);
-  const TomlReader meta = root.table("scene");
-  if (!root.has("scene")) root.fail_here("missing required table [scene]");
-  scene.name = meta.string("name");
-  scene.dimension = static_cast<int>(meta.integer("dimension", 2));
-  meta.require("dimension", scene.dimension == 2 || scene.dimension == 3, scene.dimension,
-               "2 or 3");
-  scene.spacing = meta.number("spacing");
-  meta.require("spacing", scene.spacing > 0, scene.spacing, "> 0 (m)");
-  scene.smoothing_ratio = meta.number("smoothing_ratio", 1.3);
-  meta.require("smoothing_ratio", scene.smoothing_ratio > 1 && scene.smoothing_ratio < 3,
-               scene.smoothing_ratio, "in (1, 3)");
-  scene.domain = read_box(meta.table("domain"), scene.dimension);
-  for (const auto& name : meta.strings("effects")) {
+void read_meta(const TomlReader& meta, Scene& scene) {
+  scene.name = meta.string(key(kSceneKeys, "name"));
+  scene.dimension = static_cast<int>(meta.integer(key(kSceneKeys, "dimension")));
+  scene.spacing = meta.number(key(kSceneKeys, "spacing"));
+  scene.smoothing_ratio = meta.number(key(kSceneKeys, "smoothing_ratio"));
+  if (scene.dimension != 2 && scene.dimension != 3) return;  // the rest depends on it
+  scene.domain = read_box(meta, key(kSceneKeys, "domain"), scene.dimension);
+  for (const auto& name : meta.strings(key(kSceneKeys, "effects"))) {
+    // Several materials and excavation parts once needed an effect each; they need none now.
+    if (name == "multi_material") continue;
     try {
       scene.effects.on(effect_from_name(name));
     } catch (const InputError& e) {
       meta.fail("effects", e.what());
     }
   }
-  meta.reject_unknown_keys();
+  meta.reject_unknown_keys({kSceneKeys});
+}
 
-  for (const auto& m : root.tables("materials"))
+void read_materials(const TomlReader& root, Scene& scene) {
+  const auto tables = root.tables(key(kRootKeys, "materials"));
+  for (const auto& m : tables)
     scene.materials.push_back(read_material(m));
-  if (scene.materials.empty()) root.fail_here("the scene needs at least one [[materials]]");
   for (std::size_t a = 0; a < scene.materials.size(); ++a)
     for (std::size_t b = 0; b < a; ++b)
       if (scene.materials[a].name == scene.materials[b].name)
-        root.tables("materials")[a].fail("name", "is used by another material");
-  if (scene.materials.size() > 1 && !scene.effects.has(Effect::multi_material))
-    meta.fail("effects", "several materials need the effect 'multi_material'");
+        tables[a].fail("name", "is used by another material");
+}
 
-  if (root.has("walls")) {
-    const TomlReader w = root.table("walls");
-    SceneWalls walls;
-    walls.material = w.string("material");
-    walls.soil = w.string("soil");
-    walls.stiffness_ratio = w.number("stiffness_ratio", 10);
-    w.require("stiffness_ratio", walls.stiffness_ratio > 0, walls.stiffness_ratio, "> 0");
-    auto find = [&](const std::string& key, const std::string& name) -> Material& {
-      for (auto& m : scene.materials)
-        if (m.name == name) return m;
-      w.fail(key, "names no material of the scene");
-    };
-    const Real soil_modulus = find("soil", walls.soil).youngs_modulus;
-    find("material", walls.material).youngs_modulus = walls.stiffness_ratio * soil_modulus;
-    w.reject_unknown_keys();
-    scene.walls = walls;
-  } else {
-    root.table("walls");
+void read_walls(const TomlReader& root, Scene& scene) {
+  if (!root.has("walls")) return;
+  const TomlReader w = root.table(key(kRootKeys, "walls"));
+  SceneWalls walls;
+  walls.material = w.string(key(kWallKeys, "material"));
+  walls.soil = w.string(key(kWallKeys, "soil"));
+  walls.stiffness_ratio = w.number(key(kWallKeys, "stiffness_ratio"));
+  for (const auto& [name, key_name] : {std::pair{walls.soil, "soil"}, {walls.material, "material"}})
+    if (w.has(key_name) && std::none_of(scene.materials.begin(), scene.materials.end(),
+                                        [&](const Material& m) { return m.name == name; }))
+      w.fail(key_name, "names no material of the scene");
+  w.reject_unknown_keys({kWallKeys});
+  scene.walls = walls;
+}
+
+void read_geostatic(const TomlReader& root, Scene& scene) {
+  if (!root.has("geostatic")) return;
+  const TomlReader g = root.table(key(kRootKeys, "geostatic"));
+  SceneGeostatic geo;
+  geo.surface = g.number(key(kGeostaticKeys, "surface"));
+  geo.density = g.number(key(kGeostaticKeys, "density"));
+  if (g.has("k0")) geo.k0 = g.number(key(kGeostaticKeys, "k0"));
+  geo.initial = g.boolean(key(kGeostaticKeys, "initial"));
+  g.reject_unknown_keys({kGeostaticKeys});
+  scene.geostatic = geo;
+}
+
+void read_bodies(const TomlReader& root, Scene& scene) {
+  const auto tables = root.tables(key(kRootKeys, "bodies"));
+  std::vector<bool> clean;
+  for (const auto& t : tables) {
+    const Clean body_clean(root.errors());
+    scene.bodies.push_back(read_body(t, scene));
+    clean.push_back(body_clean());
   }
-  if (root.has("geostatic")) {
-    const TomlReader g = root.table("geostatic");
-    SceneGeostatic geo;
-    geo.surface = g.number("surface");
-    geo.density = g.number("density");
-    g.require("density", geo.density > 0, geo.density, "> 0 (kg/m^3)");
-    geo.k0 = g.number("k0", -1);
-    if (g.has("k0")) g.require("k0", geo.k0 >= 0, geo.k0, ">= 0");
-    geo.initial = g.boolean("initial", true);
-    g.reject_unknown_keys();
-    scene.geostatic = geo;
-  } else {
-    root.table("geostatic");
-  }
-  const auto bodies = root.tables("bodies");
-  std::vector<std::size_t> table_of;  // the [[bodies]] table each body comes from
-  for (std::size_t k = 0; k < bodies.size(); ++k) {
-    scene.bodies.push_back(read_body(bodies[k], scene));
-    table_of.push_back(k);
-    const auto surround = read_surround(bodies[k], scene, scene.bodies.back().role);
-    if (!surround) continue;
-    const SceneBody body = scene.bodies.back();
-    for (auto& layer : scene.dimension == 2
-                           ? surrounding_bodies<2>(body, *surround, scene.spacing)
-                           : surrounding_bodies<3>(body, *surround, scene.spacing)) {
-      if (!inside(layer.box, scene.domain))
-        bodies[k].fail("surround",
-                       "the layers ('" + layer.name + "') reach outside the scene's domain");
-      scene.bodies.push_back(std::move(layer));
+  // The bodies as they fill (with their surrounds' layers), against the domain and each other.
+  std::vector<SceneBody> filled;
+  std::vector<std::size_t> table_of;
+  for (std::size_t k = 0; k < scene.bodies.size(); ++k) {
+    if (!clean[k]) continue;
+    Scene one = scene;
+    one.bodies = {scene.bodies[k]};
+    for (auto& b : expanded_bodies(one)) {
+      if (b.name != scene.bodies[k].name && !inside(b.box, scene.domain))
+        tables[k].fail("surround",
+                       "the layers ('" + b.name + "') reach outside the scene's domain");
+      filled.push_back(std::move(b));
       table_of.push_back(k);
     }
   }
-  if (scene.bodies.empty()) root.fail_here("the scene needs at least one [[bodies]]");
-  for (std::size_t a = 0; a < scene.bodies.size(); ++a)
+  for (std::size_t a = 0; a < filled.size(); ++a)
     for (std::size_t b = 0; b < a; ++b)
-      if (overlap(scene.bodies[a].box, scene.bodies[b].box, 1e-9 * scene.spacing))
-        bodies[table_of[a]].fail(
-            table_of[a] == table_of[b] ? "surround" : "box",
-            "'" + scene.bodies[a].name + "' overlaps body '" + scene.bodies[b].name + "'");
+      if (overlap(filled[a].box, filled[b].box, 1e-9 * scene.spacing))
+        tables[table_of[a]].fail(table_of[a] == table_of[b] ? "surround" : "box",
+                                 "'" + filled[a].name + "' overlaps body '" + filled[b].name + "'");
+}
 
-  const auto parts = root.tables("excavation");
+void read_excavation_parts(const TomlReader& root, Scene& scene, const TomlReader& meta) {
+  const KeySpecs search_keys = keys_of("excavation_search");
+  const auto parts = root.tables(key(kExcavationKeys, "excavation"));
   for (const auto& e : parts)
     scene.excavation.push_back(read_excavation(e, scene));
   for (std::size_t a = 0; a < scene.excavation.size(); ++a)
@@ -406,56 +424,14 @@ Scene read_scene(const toml::table& doc, const std::string& source) {
         parts[a].fail("name", "is used by another excavation part");
   if (!scene.excavation.empty() && !scene.effects.has(Effect::excavation))
     meta.fail("effects", "excavation parts need the effect 'excavation'");
-  const TomlReader search = root.table("excavation_search");
-  scene.search_spacing = search.number("spacing", 0.5);
-  scene.search_radius = search.number("radius", 0.5);
-  search.require("spacing", scene.search_spacing > 0 && scene.search_spacing <= 1,
-                 scene.search_spacing, "in (0, 1] (a fraction of dx)");
-  search.require("radius", scene.search_radius > 0 && scene.search_radius <= 1, scene.search_radius,
-                 "in (0, 1] (a fraction of dx)");
-  search.reject_unknown_keys();
+  const TomlReader search = root.table(key(kExcavationKeys, "excavation_search"));
+  scene.search_spacing = search.number(key(search_keys, "spacing"));
+  scene.search_radius = search.number(key(search_keys, "radius"));
+  search.reject_unknown_keys({search_keys});
+}
 
-  const bool stress_bodies = std::any_of(scene.bodies.begin(), scene.bodies.end(),
-                                         [](const SceneBody& b) { return b.stress.has_value(); });
-  if (stress_bodies && !scene.effects.has(Effect::stress_boundary))
-    meta.fail("effects", "stress_boundary bodies need the effect 'stress_boundary'");
-  for (const auto& c : root.tables("cracks")) {
-    if (scene.dimension == 2) {
-      std::vector<std::vector<double>> segment{c.vector("from", 2), c.vector("to", 2)};
-      if (segment[0] == segment[1]) c.fail("to", "must differ from 'from'");
-      for (const auto& end : segment)
-        if (!inside(SceneBox{end, end}, scene.domain))
-          c.fail("from", "the crack leaves the domain");
-      scene.cracks.push_back(segment);
-    } else {
-      const auto polygon = c.points("polygon", 3);
-      std::vector<Vec<3>> vertices;
-      for (const auto& v : polygon) {
-        if (!inside(SceneBox{v, v}, scene.domain)) c.fail("polygon", "the crack leaves the domain");
-        vertices.emplace_back(v[0], v[1], v[2]);
-      }
-      try {
-        (void)make_crack_polygon(vertices);
-      } catch (const InputError& e) {
-        c.fail("polygon", e.what());
-      }
-      scene.cracks.push_back(polygon);
-    }
-    c.reject_unknown_keys();
-  }
-  if (!scene.cracks.empty() && !scene.effects.has(Effect::cracks))
-    meta.fail("effects", "cracks need the effect 'cracks'");
-  read_physics(root.table("physics"), scene);
-  read_time_step(root.table("time_step"), scene);
-  read_checks(root.table("checks"), scene);
-  const TomlReader out = root.table("output");
-  scene.output.frame_every = out.integer("frame_every", 0);
-  scene.output.history_every = out.integer("history_every", 10);
-  out.require("frame_every", scene.output.frame_every >= 0, 0, ">= 0 (steps)");
-  out.require("history_every", scene.output.history_every > 0, 0, "> 0 (steps)");
-  out.reject_unknown_keys();
-
-  const auto stages = root.tables("stages");
+void read_stages(const TomlReader& root, Scene& scene) {
+  const auto stages = root.tables(key(kRootKeys, "stages"));
   for (const auto& st : stages) {
     scene.stages.push_back(read_stage(st));
     for (const auto& name : scene.stages.back().excavate)
@@ -466,9 +442,54 @@ Scene read_scene(const toml::table& doc, const std::string& source) {
     if (scene.stages.back().damping && !scene.effects.has(Effect::damping))
       st.fail("damping", "a damped stage needs the effect 'damping'");
   }
-  if (scene.stages.empty()) root.fail_here("the scene needs at least one [[stages]]");
-  root.reject_unknown_keys();
-  check_size(scene, meta);
+}
+
+// What the effects and the materials' models say together.
+void check_effects(const Scene& scene, const TomlReader& meta) {
+  const bool stress_bodies = std::any_of(
+      scene.bodies.begin(), scene.bodies.end(),
+      [](const SceneBody& b) { return b.stress.has_value() || b.surround.has_value(); });
+  if (stress_bodies && !scene.effects.has(Effect::stress_boundary))
+    meta.fail("effects", "stress_boundary bodies need the effect 'stress_boundary'");
+  if (!scene.cracks.empty() && !scene.effects.has(Effect::cracks))
+    meta.fail("effects", "cracks need the effect 'cracks'");
+  for (const auto& m : scene.materials)
+    if (m.model == "mark" && !scene.effects.has(Effect::failure))
+      meta.fail("effects", "material '" + m.name +
+                               "' has model 'mark', which needs the effect "
+                               "'failure'");
+}
+
+Scene read_scene(const toml::table& doc, const std::string& source) {
+  Scene scene;
+  scene.source = source;
+  SceneErrors errors;
+  toml::table resolved;
+  const TomlReader root(doc, "", source, errors, resolved);
+  if (!root.has("scene")) {
+    root.fail_here("missing required table [scene]");
+    errors.raise_if_any();
+  }
+  const TomlReader meta = root.table(key(kRootKeys, "scene"));
+  read_meta(meta, scene);
+  if (!errors.empty()) errors.raise_if_any();  // every later table depends on the dimension
+  read_materials(root, scene);
+  read_walls(root, scene);
+  read_geostatic(root, scene);
+  read_bodies(root, scene);
+  read_excavation_parts(root, scene, meta);
+  for (const auto& c : root.tables(key(kCrackKeys, "cracks")))
+    scene.cracks.push_back(read_crack(c, scene));
+  read_physics(root.table(key(kRootKeys, "physics")), scene);
+  read_time_step(root.table(key(kRootKeys, "time_step")), scene);
+  read_checks(root.table(key(kRootKeys, "checks")), scene);
+  read_output(root.table(key(kRootKeys, "output")), scene);
+  read_stages(root, scene);
+  check_effects(scene, meta);
+  root.reject_unknown_keys({keys_of("")});
+  if (errors.empty()) check_size(scene, meta);
+  errors.raise_if_any();
+  scene.resolved = print_resolved_scene(resolved);
   return scene;
 }
 
@@ -494,16 +515,16 @@ Scene parse_scene_text(const std::string& text, const std::string& source_name,
   } catch (const InputError& e) {
     // An override the schema does not know is the command line's error, not the file's.
     for (const auto& o : overrides) {
-      const std::string key = o.substr(0, o.find('='));
+      const std::string key_name = o.substr(0, o.find('='));
       const std::string message = e.what();
-      for (std::size_t cut = key.size(); cut != std::string::npos && cut > 0;
-           cut = key.rfind('.', cut - 1)) {
-        const std::string prefix = key.substr(0, cut);
+      for (std::size_t cut = key_name.size(); cut != std::string::npos && cut > 0;
+           cut = key_name.rfind('.', cut - 1)) {
+        const std::string prefix = key_name.substr(0, cut);
         const bool unknown = message.find("unknown key '" + prefix + "'") != std::string::npos;
         const bool incomplete =
             message.find(": " + prefix + ": missing required key") != std::string::npos;
         if (unknown || incomplete)
-          throw InputError("--set " + o + ": the scene has no key '" + key + "'" +
+          throw InputError("--set " + o + ": the scene has no key '" + key_name + "'" +
                            (incomplete ? " (it has no [" + prefix + "] table to set it in)" : ""));
         if (cut == 0) break;
       }
@@ -520,9 +541,13 @@ Scene parse_scene_file(const std::string& path, const std::vector<std::string>& 
   return parse_scene_text(text.str(), path, overrides);
 }
 
+std::string resolved_scene_toml(const Scene& scene) {
+  return scene.resolved;
+}
+
 long estimated_particle_count(const Scene& scene) {
   double total = 0;
-  for (const auto& b : scene.bodies) {
+  for (const auto& b : expanded_bodies(scene)) {
     double n = 1;
     for (int d = 0; d < scene.dimension; ++d)
       n *= std::round((b.box.upper[d] - b.box.lower[d]) / scene.spacing);

@@ -2,30 +2,10 @@
 #pragma once
 
 #include "engine/core/types.hpp"
-#include "engine/physics/effects.hpp"
+#include "engine/failure/failure.hpp"
+#include "engine/particles/role.hpp"
 
 namespace iksph {
-
-enum class Role : Index {
-  solid = 0,            // soil or any deformable body
-  wall = 1,             // a retaining wall: a solid of its own material, labelled for output
-  stress_boundary = 2,  // integrated like a solid, stress reset to a prescribed state
-  fixed = 3,            // type I virtual particle: position and velocity fixed
-};
-
-constexpr const char* role_name(Role role) {
-  switch (role) {
-    case Role::solid:
-      return "solid";
-    case Role::wall:
-      return "wall";
-    case Role::stress_boundary:
-      return "stress_boundary";
-    case Role::fixed:
-      return "fixed";
-  }
-  return "unknown";
-}
 
 struct TimeStepParameters {
   Real cfl = 0.3;     // C_cfl in dt <= C_cfl h / (c + |v|)

@@ -7,10 +7,9 @@
 #include "engine/core/error.hpp"
 #include "engine/core/parallel.hpp"
 #include "engine/core/tensor.hpp"
-#include "engine/failure/failure_criterion.hpp"
 #include "engine/neighbours/pair_loop.hpp"
-#include "engine/physics/artificial_stress.hpp"
-#include "engine/physics/gradient_correction.hpp"
+#include "engine/physics/artificial_stress/artificial_stress.hpp"
+#include "engine/physics/gradient_correction/gradient_correction.hpp"
 #include "engine/physics/rate_pair.hpp"
 #include "engine/physics/rate_pair_lanes.hpp"
 #include "engine/physics/stress_rate.hpp"
@@ -18,10 +17,6 @@
 namespace iksph {
 
 namespace {
-
-constexpr Index role_of(Role r) {
-  return static_cast<Index>(r);
-}
 
 // L_i M_i^-1, with the inverse moment of gradient_correction.
 template <int D>
@@ -82,15 +77,14 @@ Simulation<D>::Simulation(ParticleStore<D> particles, std::vector<Material> mate
   if (materials_.empty()) throw InputError("a simulation needs at least one material");
   for (const auto& m : materials_) {
     models_.emplace_back(m);
-    strengths_.emplace_back(m);
+    if (models_.back().needs_energy()) effects_.on(Effect::energy);
+    if (models_.back().info().name == FailureMark::info.name && !effects_.has(Effect::failure))
+      throw InputError("material '" + m.name +
+                       "' has model 'mark', which needs the effect "
+                       "'failure'");
+    stress_updates_ = stress_updates_ || models_.back().updates_stress();
   }
   if (!(parameters_.dx > 0)) throw InputError("the particle spacing dx must be positive");
-  bool energy_needed = false;
-  for (const auto& m : materials_)
-    energy_needed = energy_needed || m.needs_energy();
-  if (energy_needed) effects_.on(Effect::energy);
-  if (materials_.size() > 1 && !effects_.has(Effect::multi_material))
-    throw InputError("several materials need the effect 'multi_material'");
   const auto mat = store_.integer(Field::material);
   for (Index i = 0; i < store_.size(); ++i)
     if (mat[i] < 0 || mat[i] >= static_cast<Index>(materials_.size()))
@@ -102,28 +96,26 @@ Simulation<D>::Simulation(ParticleStore<D> particles, std::vector<Material> mate
   evaluate_rates(0);  // rates of the initial state, for the first predictor
 }
 
+// The skeleton's own fields, then those of the modules that are on and of the models the
+// materials use: which module needs which field is read from their declarations.
 template <int D>
 void Simulation<D>::enable_fields() {
   for (Field f :
        {Field::initial_position, Field::deviatoric_stress, Field::density_rate, Field::acceleration,
         Field::deviatoric_stress_rate, Field::half_position, Field::half_velocity,
-        Field::half_density, Field::specific_stress, Field::velocity_gradient, Field::sound_speed})
+        Field::half_density, Field::specific_stress, Field::velocity_gradient})
     store_.enable(f);
-  if (effects_.has(Effect::energy)) {
-    store_.enable(Field::energy);
-    store_.enable(Field::energy_rate);
-  }
-  if (effects_.has(Effect::artificial_stress)) store_.enable(Field::artificial_stress);
-  if (effects_.has(Effect::gradient_correction)) store_.enable(Field::gradient_moment);
-  if (effects_.has(Effect::stress_boundary)) store_.enable(Field::prescribed_stress);
-  if (effects_.has(Effect::failure)) {
-    const bool fresh = !store_.has(Field::failure_mark);
-    for (Field f : {Field::failure_mark, Field::failure_mode, Field::failure_step})
+  const bool fresh_mark = !store_.has(Field::failure_mark);
+  for (const ModuleInfo& m : kModules)
+    if (effects_.has(m.effect))
+      for (Field f : m.fields)
+        store_.enable(f);
+  for (const ConstitutiveModel& m : models_)
+    for (Field f : m.info().fields)
       store_.enable(f);
-    if (fresh)
-      for (Real& eta : store_.real(Field::failure_mark))
-        eta = 1;
-  }
+  if (fresh_mark && store_.has(Field::failure_mark))
+    for (Real& eta : store_.real(Field::failure_mark))
+      eta = 1;  // every particle starts intact
   for (int d = 0; d < D; ++d) {
     const auto x = store_.real(Field::position, d);
     auto x0 = store_.real(Field::initial_position, d);
@@ -313,7 +305,7 @@ void Simulation<D>::step() {
   last_dt_ = dt;
   ++steps_;
   if (effects_.has(Effect::stress_boundary)) reset_stress_boundaries();
-  if (effects_.has(Effect::failure)) mark_failures();
+  if (stress_updates_) update_stresses();
   auto scope = timer_.measure(Phase::checks);
   // The corrector's pass found any non-finite value it wrote and any move beyond the limit;
   // the scans only name the particle.
@@ -378,7 +370,7 @@ void Simulation<D>::predict_mid_step(Real dt) {
   auto xh = vector_field(store_, Field::half_position);
   auto vh = vector_field(store_, Field::half_velocity);
   auto rhoh = store_.real(Field::half_density);
-  auto sound = store_.real(Field::sound_speed);
+  Real* sound = store_.has(Field::sound_speed) ? store_.real(Field::sound_speed).data() : nullptr;
   std::array<Real*, NS> specific;
   for (int k = 0; k < NS; ++k)
     specific[k] = store_.real(Field::specific_stress, k).data();
@@ -417,8 +409,8 @@ void Simulation<D>::predict_mid_step(Real dt) {
     const Real r = rho[i] + half * drho[i];
     rhoh[i] = r;
     volume_[i] = mass[i] / r;
-    const MaterialModel& m = models_[material_index[i]];
-    sound[i] = m.wave_speed();
+    const ConstitutiveModel& m = models_[material_index[i]];
+    if (sound) sound[i] = m.wave_speed();
     Real t[ND];
     for (int k = 0; k < ND; ++k)
       t[k] = tau[k][i] + half * dtau[k][i];
@@ -451,7 +443,7 @@ void Simulation<D>::accumulate_pair_terms() {
   data.volume = volume_.data();
   for (int k = 0; k < NS; ++k)
     data.specific_stress[k] = store_.real(Field::specific_stress, k).data();
-  data.sound_speed = store_.real(Field::sound_speed).data();
+  if (effects_.has(Effect::viscosity)) data.sound_speed = store_.real(Field::sound_speed).data();
   if (effects_.has(Effect::artificial_stress))
     for (int k = 0; k < NS; ++k)
       data.artificial_stress[k] = store_.real(Field::artificial_stress, k).data();
@@ -562,43 +554,32 @@ void Simulation<D>::reset_stress_boundaries() {
     Real sigma[ND], t[ND];
     for (int k = 0; k < ND; ++k)
       sigma[k] = prescribed[k][i];
-    write_total_stress<D>(deviatoric_matrix<D>(sigma), materials_[material_index[i]], rho[i], t);
+    write_total_stress<D>(deviatoric_matrix<D>(sigma), models_[material_index[i]], rho[i], t);
     for (int k = 0; k < ND; ++k)
       tau[k][i] = t[k];
   });
 }
 
-// After the stress update: intact soil and wall particles whose stress reaches the strength
-// fail, irreversibly, with the mode and the step recorded. Each particle writes only itself.
+// After the corrector: each particle's material model updates its stress (the failure mark
+// sets eta, a plastic model returns the stress to its surface). Each particle writes only
+// itself.
 template <int D>
-void Simulation<D>::mark_failures() {
+void Simulation<D>::update_stresses() {
   const auto material_index = store_.integer(Field::material);
   auto scope = timer_.measure(Phase::failure);
-  constexpr int ND = component_count(FieldShape::deviatoric, D);
-  auto eta = store_.real(Field::failure_mark);
-  auto mode = store_.integer(Field::failure_mode);
-  auto step = store_.integer(Field::failure_step);
-  const auto role = store_.integer(Field::role);
-  std::array<const Real*, ND> tau;
-  for (int k = 0; k < ND; ++k)
-    tau[k] = store_.real(Field::deviatoric_stress, k).data();
-  const auto rho = store_.real(Field::density);
-  const Real* energy = store_.has(Field::energy) ? store_.real(Field::energy).data() : nullptr;
-  const Index now = static_cast<Index>(steps_);
-  for_each_particle(store_.size(), [&](Index i) {
-    if (eta[i] == 0) return;
-    if (role[i] != role_of(Role::solid) && role[i] != role_of(Role::wall)) return;
-    Real t[ND];
-    for (int k = 0; k < ND; ++k)
-      t[k] = tau[k][i];
-    Mat3 sigma = deviatoric_matrix<D>(t);
-    sigma.diagonal().array() -= models_[material_index[i]].pressure(rho[i], energy ? energy[i] : 0);
-    const FailureMode m = failure_mode(sigma, strengths_[material_index[i]], D == 2);
-    if (m == FailureMode::intact) return;
-    eta[i] = 0;
-    mode[i] = static_cast<Index>(m);
-    step[i] = now;
-  });
+  StressUpdate<D> s;
+  for (int k = 0; k < StressUpdate<D>::ND; ++k)
+    s.deviatoric_stress[k] = store_.real(Field::deviatoric_stress, k).data();
+  s.density = store_.real(Field::density).data();
+  s.energy = store_.has(Field::energy) ? store_.real(Field::energy).data() : nullptr;
+  s.role = store_.integer(Field::role).data();
+  if (store_.has(Field::failure_mark)) {
+    s.failure_mark = store_.real(Field::failure_mark).data();
+    s.failure_mode = store_.integer(Field::failure_mode).data();
+    s.failure_step = store_.integer(Field::failure_step).data();
+  }
+  s.step = static_cast<Index>(steps_);
+  for_each_particle(store_.size(), [&](Index i) { models_[material_index[i]].update(s, i); });
 }
 
 template <int D>

@@ -2,7 +2,8 @@
 // It resolves the effects once (fields, pair terms), then each step() is
 //   time step -> predictor -> cell sort -> mid-step state -> pair loop -> rates and
 //   corrector (one pass, which also reports non-finite values and too large motion) ->
-//   stress boundaries -> failure -> the checks' diagnosis, and the overlap check.
+//   stress boundaries -> the materials' stress updates (the failure mark, a return map) ->
+//   the checks' diagnosis, and the overlap check.
 #pragma once
 
 #include <optional>
@@ -11,11 +12,10 @@
 #include "engine/core/box.hpp"
 #include "engine/core/phase_timer.hpp"
 #include "engine/cracks/crack_filter.hpp"
-#include "engine/failure/failure_criterion.hpp"
 #include "engine/kernels/cubic_spline.hpp"
+#include "engine/materials/model_registry.hpp"
+#include "engine/modules/registry.hpp"
 #include "engine/neighbours/cell_grid.hpp"
-#include "engine/physics/effects.hpp"
-#include "engine/physics/material.hpp"
 #include "engine/sim/parameters.hpp"
 
 namespace iksph {
@@ -49,6 +49,7 @@ class Simulation {
   const PhysicsParameters<D>& parameters() const { return parameters_; }
   PhysicsParameters<D>& parameters() { return parameters_; }
   const std::vector<Material>& materials() const { return materials_; }
+  const std::vector<ConstitutiveModel>& models() const { return models_; }
   const ParticleStore<D>& particles() const { return store_; }
   ParticleStore<D>& particles() { return store_; }
   const CellGrid<D>& grid() const { return grid_; }
@@ -112,13 +113,14 @@ class Simulation {
   void check_motion(Real dt) const;
   Real max_move_distance() const { return parameters_.checks.max_move * kernel_.h(); }
   void check_overlap();
-  void mark_failures();
+  // The stress update of every material whose model has one (model_info.hpp).
+  void update_stresses();
   void reset_stress_boundaries();
 
   ParticleStore<D> store_;
   std::vector<Material> materials_;
-  std::vector<MaterialModel> models_;  // materials_ with derived constants, for the hot loops
-  std::vector<Strength> strengths_;
+  std::vector<ConstitutiveModel> models_;  // one per material, constants worked out once
+  bool stress_updates_ = false;            // some material's model updates its stress
   std::vector<Real> volume_;  // m / rho at mid-step, for the pair loop (after the sort)
   EffectSet effects_;
   PhysicsParameters<D> parameters_;

@@ -40,9 +40,9 @@ import time
 import numpy as np
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
+sys.path.insert(0, os.path.join(ROOT, "apps", "iksph"))
 sys.path.insert(0, os.path.join(ROOT, "tests", "verification"))
-from frames import last_frame  # noqa: E402
+from iksph_results import last_frame  # noqa: E402
 
 G = 9.81
 

@@ -19,11 +19,9 @@ inline Material soft_solid() {
 
 inline Material gruneisen_solid() {
   Material m = soft_solid();
-  m.eos = EquationOfState::mie_gruneisen;
+  m.model = "mie_gruneisen";
   // Bulk modulus rho0 c0^2 = 0.8 MPa, near the linear one of soft_solid (0.83 MPa).
-  m.gruneisen_c0 = std::sqrt(0.8e6 / 1000);
-  m.gruneisen_s = 1.5;
-  m.gruneisen_gamma = 2.0;
+  m.set("c0", std::sqrt(0.8e6 / 1000)).set("s", 1.5).set("gamma", 2.0);
   return m;
 }
 

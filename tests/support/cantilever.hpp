@@ -44,7 +44,7 @@ struct Cantilever {
              FillSpec<2>{0, Role::solid, m.density});
     fill_box(store, Box<2>{Vec<2>(-length / 4, 0), Vec<2>(0, thickness)}, dx,
              FillSpec<2>{0, Role::fixed, m.density});
-    const Real c0 = std::sqrt(m.bulk_modulus() / m.density);
+    const Real c0 = std::sqrt(ConstitutiveModel(m).bulk_modulus() / m.density);
     const Real tip = tip_speed_fraction * c0;
     for (Index i = 0; i < store.size(); ++i) {
       const Real x = store.position_of(i)[0];

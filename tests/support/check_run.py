@@ -14,11 +14,14 @@ usage: check_run.py RUN_DIR [--dx DX --max-rms-speed V] [--energy-does-not-grow]
 Exits 1 with a message on the first broken promise."""
 import csv
 import math
+import os
 import sys
 
 import numpy as np
 
-from frames import last_frame
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "apps",
+                                "iksph"))
+from iksph_results import last_frame  # noqa: E402
 
 
 def fail(message):

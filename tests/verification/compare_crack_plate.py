@@ -27,8 +27,9 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from frames import last_frame  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "apps",
+                                "iksph"))
+from iksph_results import last_frame  # noqa: E402
 
 PRESSURE = 1.0e6
 CENTRE = np.array([0.505, 0.5])

@@ -82,7 +82,8 @@ Real front_speed(const BarSpec& spec, Real x1, Real x2) {
 
 TEST_CASE("a laterally confined bar carries the P wave", "[verification][waves]") {
   const Material m = test::soft_solid();
-  const Real expected = std::sqrt((m.bulk_modulus() + 4 * m.shear_modulus() / 3) / m.density);
+  const Real expected =
+      std::sqrt((ConstitutiveModel(m).bulk_modulus() + 4 * m.shear_modulus() / 3) / m.density);
   BarSpec spec;
   spec.wall_left = true;
   const Real c = front_speed(spec, 0.3, 0.7);
@@ -126,7 +127,7 @@ Reflection striker(bool fixed_end, Real probe_x) {
   Simulation<2> sim = make_bar(spec, [v0](Real x) { return x < 0.2 ? v0 : 0; });
   const auto mid = test::column_ids(sim, 0.505);
   const auto probe = test::column_ids(sim, probe_x);
-  const Real c = sim.materials()[0].wave_speed();
+  const Real c = sim.models()[0].wave_speed();
   Reflection r{0, 0};
   while (sim.time() < 1.75 / c) {
     sim.step();
@@ -144,7 +145,7 @@ Reflection striker(bool fixed_end, Real probe_x) {
 TEST_CASE("a fixed end doubles the stress, a free end reflects compression as tension",
           "[verification][waves]") {
   const Material m = test::soft_solid();
-  const Real theory = m.density * m.wave_speed() * 0.1 / 2;
+  const Real theory = m.density * ConstitutiveModel(m).wave_speed() * 0.1 / 2;
   SECTION("fixed end") {
     const Reflection r = striker(true, 0.995);
     INFO("incident " << r.incident << " Pa (theory " << -theory << "), at the wall " << r.reflected

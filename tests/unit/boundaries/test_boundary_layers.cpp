@@ -6,6 +6,7 @@
 #include <set>
 
 #include "engine/boundaries/boundary_layers.hpp"
+#include "engine/scene/scene_bodies.hpp"
 #include "engine/scene/scene_parser.hpp"
 
 using namespace iksph;
@@ -105,7 +106,12 @@ surround = { stress_layers = 5, fixed_layers = 1, pressure = 1e6 }
 name = "load"
 steps = 1
 )";
-  const Scene s = parse_scene_text(scene, "s.toml");
+  const Scene parsed = parse_scene_text(scene, "s.toml");
+  // The parsed scene is what the file says; the layers are laid when it is built.
+  REQUIRE(parsed.bodies.size() == 1);
+  REQUIRE(parsed.bodies[0].surround.has_value());
+  Scene s = parsed;
+  s.bodies = expanded_bodies(parsed);
   REQUIRE(s.bodies.size() == 9);
   // Bottom, then top, then left, then right; stress, then fixed (as cases/crack_plate.toml was
   // written by hand before, which it reproduces bit for bit).

@@ -66,7 +66,6 @@ TEST_CASE("edges through particle centres take those particles; corners too", "[
 
 TEST_CASE("the first region that reaches a particle takes it; others are left", "[excavation]") {
   ParticleStore<2> store = unit_lattice();
-  const Index walls_from = store.size();
   fill_box(store, Box<2>{Vec<2>(10, 0), Vec<2>(11, 10)}, 1.0, FillSpec<2>{0, Role::wall, 1});
   const auto taken = assign_excavation_parts<2>(
       store,
@@ -79,7 +78,6 @@ TEST_CASE("the first region that reaches a particle takes it; others are left", 
   for (Index i = 0; i < store.size(); ++i)
     if (store.integer(Field::role)[i] == static_cast<Index>(Role::wall))
       CHECK(store.integer(Field::excavation_part)[i] == -1);
-  (void)walls_from;
 }
 
 TEST_CASE("the groups do not depend on the particles' order", "[excavation]") {
@@ -119,9 +117,10 @@ TEST_CASE("excavating a part removes exactly its particles from a running simula
     CHECK(sim.particles().integer(Field::excavation_part)[i] == -1);
     CHECK(sim.particles().integer(Field::id)[i] < 50);  // the lower half: ids 0..49
   }
+  // The remaining half runs on (a fault, a non-finite value among them, would throw).
   for (int k = 0; k < 20; ++k)
-    sim.step();
-  CHECK(std::isfinite(sim.energies().kinetic));
+    REQUIRE_NOTHROW(sim.step());
+  CHECK(sim.particles().size() == 50);
 }
 
 TEST_CASE("a particle whose neighbours are all killed falls freely", "[excavation][hard]") {
@@ -159,12 +158,15 @@ TEST_CASE("excavating next to failed particles stays finite and bounded", "[exca
   fill_box(store, Box<2>{Vec<2>(0, 0), Vec<2>(0.2, 0.2)}, dx, FillSpec<2>{0, Role::solid, 1000});
   fill_box(store, Box<2>{Vec<2>(-0.03, -0.03), Vec<2>(0.23, 0)}, dx,
            FillSpec<2>{0, Role::fixed, 1000});
-  assign_excavation_parts<2>(store, {polygon({{0.1, 0.1}, {0.2, 0.1}, {0.2, 0.2}, {0.1, 0.2}})},
-                             dx);
+  // The region's edges x = 0.1 and y = 0.1 lie halfway between rows of the solid lattice
+  // (particles at (i + 1/2) dx), x = 0.2 and y = 0.2 on the block's outline: it takes the
+  // upper right 10 x 10 solid particles and none of the fixed base (y < 0).
+  const auto taken = assign_excavation_parts<2>(
+      store, {polygon({{0.1, 0.1}, {0.2, 0.1}, {0.2, 0.2}, {0.1, 0.2}})}, dx);
+  REQUIRE(taken == std::vector<Index>{100});
   Material weak = test::soft_solid();
-  weak.tensile_strength = 50;
-  weak.cohesion = 300;
-  weak.friction_angle_deg = 20;
+  weak.model = "mark";
+  weak.set("tensile_strength", 50).set("cohesion", 300).set("friction_angle", 20);
   PhysicsParameters<2> p;
   p.dx = dx;
   p.gravity = Vec<2>(0, -9.81);
@@ -177,14 +179,14 @@ TEST_CASE("excavating next to failed particles stays finite and bounded", "[exca
   for (Real eta : sim.particles().real(Field::failure_mark))
     failed += eta == 0;
   REQUIRE(failed > 0);
-  REQUIRE(sim.excavate(0) > 0);
+  // The part's particles are those it took at the start, wherever they have moved since.
+  REQUIRE(sim.excavate(0) == 100);
   Real peak = 0;
   for (int k = 0; k < 500; ++k) {
-    sim.step();
+    REQUIRE_NOTHROW(sim.step());  // a fault, a non-finite value among them, would throw
     peak = std::max(peak, sim.energies().kinetic);
   }
   // Bounded: below the potential energy the whole block could release falling its own
   // height (m g h with m = 40 kg/m, h = 0.2 m: 78 J/m).
-  CHECK(std::isfinite(peak));
   CHECK(peak < 78);
 }

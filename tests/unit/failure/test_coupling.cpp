@@ -89,8 +89,9 @@ TEST_CASE("failure is irreversible and records mode and step", "[failure]") {
   for (Index i = 0; i < store.size(); ++i)
     store.real(Field::density)[i] = 990;  // tension
   Material weak = test::soft_solid();
-  weak.tensile_strength = 1e3;  // p = -8.3 kPa exceeds it at once
-  weak.cohesion = 1e9;
+  weak.model = "mark";
+  weak.set("tensile_strength", 1e3);  // p = -8.3 kPa exceeds it at once
+  weak.set("cohesion", 1e9);
   PhysicsParameters<2> p;
   p.dx = dx;
   Simulation<2> sim(std::move(store), {weak}, {Effect::failure, Effect::viscosity}, p);

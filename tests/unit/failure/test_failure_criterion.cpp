@@ -8,15 +8,9 @@ using namespace iksph;
 
 namespace {
 
-Material soil() {
-  Material m;
-  m.density = 1800;
-  m.youngs_modulus = 2e7;
-  m.poisson_ratio = 0.3;
-  m.cohesion = 10e3;
-  m.friction_angle_deg = 30;
-  m.tensile_strength = 5e3;
-  return m;
+// sigma_t = 5 kPa, c = 10 kPa, phi = 30 degrees.
+Strength soil() {
+  return Strength(5e3, 10e3, 30);
 }
 
 Mat3 diagonal(Real xx, Real yy, Real zz) {
@@ -53,7 +47,7 @@ TEST_CASE("the plane-strain closed form equals the general solver", "[failure]")
 }
 
 TEST_CASE("tension cut-off comes first", "[failure]") {
-  const Material m = soil();
+  const Strength m = soil();
   CHECK(failure_mode(diagonal(5e3, -1e3, 0), m) == FailureMode::tension);  // s1 = sigma_t
   CHECK(failure_mode(diagonal(4.9e3, 0, 0), m) != FailureMode::tension);
   // Tension above the cut-off and a shear that would also fail: tension is reported.
@@ -61,8 +55,8 @@ TEST_CASE("tension cut-off comes first", "[failure]") {
 }
 
 TEST_CASE("Mohr-Coulomb shear on both sides of the envelope", "[failure]") {
-  const Material m = soil();
-  const Real c = m.cohesion, phi = M_PI / 6;
+  const Strength m = soil();
+  const Real c = 10e3, phi = M_PI / 6;
   // Compression s'3 = 50 kPa (sigma_xx = -50 kPa); the envelope's radius at the failure point:
   // (s'1 - s'3)/2 = c cos phi + (s'1 + s'3)/2 sin phi  =>  s'1 = (2 c cos phi + s'3 (1 + sin phi))
   // / (1 - sin phi)
@@ -73,8 +67,7 @@ TEST_CASE("Mohr-Coulomb shear on both sides of the envelope", "[failure]") {
   CHECK(failure_mode(diagonal(-minor, -major * 1.001, zz), m) == FailureMode::shear);
   CHECK(failure_mode(diagonal(-minor, -major * 0.999, zz), m) == FailureMode::intact);
   // Frictionless (phi = 0): Tresca with the cohesion as the limit of (s1 - s3) / 2.
-  Material tresca = m;
-  tresca.friction_angle_deg = 0;
+  const Strength tresca(5e3, c, 0);
   CHECK(failure_mode(diagonal(-100e3, -100e3 - 2.001 * c, -100e3), tresca) == FailureMode::shear);
   CHECK(failure_mode(diagonal(-100e3, -100e3 - 1.999 * c, -100e3), tresca) == FailureMode::intact);
   // The out-of-plane stress counts: in-plane safe, but sigma_zz far below makes s3 decisive.
@@ -82,8 +75,7 @@ TEST_CASE("Mohr-Coulomb shear on both sides of the envelope", "[failure]") {
 }
 
 TEST_CASE("a material without strength never fails", "[failure]") {
-  Material m = soil();
-  m.cohesion = std::numeric_limits<Real>::infinity();
-  m.tensile_strength = std::numeric_limits<Real>::infinity();
+  constexpr Real never = std::numeric_limits<Real>::infinity();
+  const Strength m(never, never, 30);
   CHECK(failure_mode(diagonal(1e9, -1e9, 0), m) == FailureMode::intact);
 }

@@ -3,9 +3,11 @@
 // once, exact momentum balance; and its vector distance test against the scalar one.
 #include <omp.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "engine/neighbours/brute_force.hpp"
 #include "engine/neighbours/pair_loop.hpp"
@@ -117,25 +119,30 @@ TEMPLATE_TEST_CASE_SIG("each pair is visited exactly once", "[neighbours][pairs]
   CellGrid<D> grid;
   grid.fit(store, radius, std::nullopt);
   grid.sort(store);
-  std::vector<Index> visits_by_i(store.size(), 0), visits_by_j(store.size(), 0);
+  // Each particle's partners, as the traversal hands them over and as the O(N^2) reference
+  // finds them. The traversal's functor may write both i and j (no other thread holds either).
+  using Partners = std::vector<std::vector<Index>>;
+  const auto record = [](Partners& partners) {
+    return [&partners](Index i, Index j, const Vec<D>&, Real) {
+      partners[i].push_back(j);
+      partners[j].push_back(i);
+    };
+  };
+  Partners brute(store.size()), coloured(store.size());
+  for_each_pair_brute_force(PositionView<D>(store), radius, record(brute));
+  const std::size_t calls = for_each_pair(grid, PositionView<D>(store), radius, record(coloured));
   std::size_t brute_pairs = 0;
-  for_each_pair_brute_force(PositionView<D>(store), radius,
-                            [&](Index, Index, const Vec<D>&, Real) { ++brute_pairs; });
-  for_each_pair(grid, PositionView<D>(store), radius, [&](Index i, Index j, const Vec<D>&, Real) {
-    ++visits_by_i[i];
-    ++visits_by_j[j];
-  });
-  std::size_t total = 0;
+  for (Index i = 0; i < store.size(); ++i) {
+    std::sort(brute[i].begin(), brute[i].end());
+    std::sort(coloured[i].begin(), coloured[i].end());
+    brute_pairs += brute[i].size();
+  }
+  brute_pairs /= 2;
+  REQUIRE(brute_pairs > 0);
+  REQUIRE(calls == brute_pairs);
+  // The same partners for every particle, none twice: every pair once, seen from both ends.
   for (Index i = 0; i < store.size(); ++i)
-    total += visits_by_i[i];
-  REQUIRE(total == brute_pairs);
-
-  // The one-sided traversal sees every pair from both ends.
-  std::vector<Index> neighbours(store.size(), 0);
-  for_each_neighbour(grid, PositionView<D>(store), radius,
-                     [&](Index i, Index, const Vec<D>&, Real) { ++neighbours[i]; });
-  for (Index i = 0; i < store.size(); ++i)
-    REQUIRE(neighbours[i] == visits_by_i[i] + visits_by_j[i]);
+    REQUIRE(coloured[i] == brute[i]);
 }
 
 TEST_CASE("the vector distance test keeps what the scalar one keeps, in order, to the bit",

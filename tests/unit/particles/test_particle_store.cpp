@@ -11,11 +11,14 @@ TEST_CASE("a new store holds only the core fields", "[particles]") {
   ParticleStore<2> store = test::lattice<2>(4, 0.1);
   REQUIRE(store.size() == 16);
   REQUIRE(store.real(Field::position, 1).size() == 16);
-  for (Field f : {Field::energy, Field::failure_mark, Field::deviatoric_stress, Field::pressure}) {
+  for (Field f : {Field::energy, Field::failure_mark, Field::deviatoric_stress}) {
     REQUIRE_FALSE(store.has(f));
     REQUIRE_THROWS_AS(store.real(f), InternalError);
   }
-  REQUIRE_THROWS_AS(store.integer(Field::failure_mode), InternalError);
+  for (Field f : {Field::failure_mode, Field::excavation_part}) {
+    REQUIRE_FALSE(store.has(f));
+    REQUIRE_THROWS_AS(store.integer(f), InternalError);
+  }
   REQUIRE(store.enabled_fields().size() == 7);
 }
 

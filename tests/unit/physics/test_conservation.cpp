@@ -50,7 +50,7 @@ TEST_CASE("angular momentum with central pair forces drifts only by the integrat
   // stress (G ~ 0) only the second remains: O(dt^2) per step.
   Material fluid_like = test::gruneisen_solid();
   fluid_like.youngs_modulus = 1e-9;
-  fluid_like.gruneisen_gamma = 0;
+  fluid_like.set("gamma", 0);
   Simulation<2> fluid = vibrating_square(fluid_like, {Effect::viscosity});
   const Real l0 = fluid.angular_momentum()[0];
   for (int s = 0; s < 1000; ++s)

@@ -106,20 +106,30 @@ TEST_CASE("a hundredfold stiffness contrast runs 5000 steps with bounded energy"
     store.real(Field::velocity, 1)[i] = 0.05 * std::sin(M_PI * store.position_of(i)[0] / 0.24);
   PhysicsParameters<2> p;
   p.dx = kDx;
-  Simulation<2> sim(std::move(store), {soft, stiff},
-                    {Effect::viscosity, Effect::artificial_stress, Effect::multi_material}, p);
+  Simulation<2> sim(std::move(store), {soft, stiff}, {Effect::viscosity, Effect::artificial_stress},
+                    p);
   const Real initial = sim.energies().kinetic;
-  REQUIRE(sim.allowed_time_step() < 0.11 * 0.3 * sim.kernel().h() / soft.wave_speed());
-  Real peak = 0;
+  REQUIRE(initial > 0);
+  REQUIRE(sim.allowed_time_step() <
+          0.11 * 0.3 * sim.kernel().h() / ConstitutiveModel(soft).wave_speed());
+  Real peak = 0, least = initial;
   for (int s = 0; s < 5000; ++s) {
     sim.step();
     peak = std::max(peak, sim.energies().kinetic);
+    least = std::min(least, sim.energies().kinetic);
   }
   // No energy source: motion can only trade with elastic energy and be damped by viscosity,
   // so the kinetic energy never exceeds its start (5 % for the integrator's exchange error).
-  INFO("peak kinetic energy " << peak << " J, initial " << initial << " J");
+  INFO("peak kinetic energy " << peak << " J, least " << least << " J, initial " << initial
+                              << " J");
   CHECK(peak <= 1.05 * initial);
-  CHECK(std::isfinite(sim.energies().kinetic));
+  // The bound above also holds for a body that never moves or deforms. It must deform: of the
+  // initial kinetic energy, 1 - (2/pi)^2 / (1/2) = 19 % is not in the centre of mass's motion
+  // (the mean of the half sine is 2/pi of its peak), and that part shears the body, turns into
+  // elastic energy within the first quarter period of its lowest mode (some 0.005 s of the
+  // run's 0.05 s) and is damped by viscosity. A drop of 5 % leaves room for the modes'
+  // phases.
+  CHECK(least < 0.95 * initial);
 }
 
 TEST_CASE("the overlap check counts only particles that still interact", "[physics][fault]") {
@@ -135,8 +145,9 @@ TEST_CASE("the overlap check counts only particles that still interact", "[physi
     p.coupling = coupling;
     p.checks.overlap_every = 1;
     Material m = test::soft_solid();
-    m.cohesion = 1e9;  // nothing fails by itself here
-    m.friction_angle_deg = 30;
+    m.model = "mark";
+    m.set("cohesion", 1e9);  // nothing fails by itself here
+    m.set("friction_angle", 30);
     Simulation<2> sim(std::move(store), {m}, {Effect::failure}, p);
     auto eta = sim.particles().real(Field::failure_mark);
     eta[0] = eta_a, eta[1] = eta_b;

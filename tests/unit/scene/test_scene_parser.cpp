@@ -2,7 +2,13 @@
 // file:line, the key and what is allowed.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
 #include "engine/core/error.hpp"
+#include "engine/scene/key_reference.hpp"
+#include "engine/scene/scene_bodies.hpp"
 #include "engine/scene/scene_build.hpp"
 #include "engine/scene/scene_parser.hpp"
 #include "engine/scene/scene_text.hpp"
@@ -16,10 +22,11 @@ const std::string kValid = R"(
 name = "t"
 spacing = 0.1
 domain = { lower = [0.0, 0.0], upper = [1.0, 1.0] }
-effects = ["gravity"]
+effects = ["gravity", "failure"]
 
 [[materials]]
 name = "soil"
+model = "mark"
 density = 1800.0
 youngs_modulus = 2e7
 poisson_ratio = 0.3
@@ -59,7 +66,10 @@ TEST_CASE("a valid scene parses with defaults filled in", "[scene]") {
   const Scene s = parse_scene_text(kValid, "x.toml");
   CHECK(s.dimension == 2);
   CHECK(s.smoothing_ratio == 1.3);
-  CHECK(s.materials[0].friction_angle_deg == 30.0);
+  CHECK(s.materials[0].model == "mark");
+  CHECK(s.materials[0].parameter("friction_angle") == 30.0);
+  CHECK(s.materials[0].parameter("cohesion") == 1e4);
+  CHECK(std::isnan(s.materials[0].parameter("tensile_strength")));  // absent: never fails
   CHECK(s.bodies[0].material_index == 0);
   CHECK(s.effects.has(Effect::gravity));
   CHECK(s.time_step.cfl == 0.3);
@@ -103,7 +113,7 @@ TEST_CASE("bad scenes are refused with file:line and the key", "[scene]") {
   require_refused(replaced("upper = [1.0, 0.5]", "upper = [1.5, 0.5]"),
                   "outside the scene's domain");
   require_refused(replaced("material = \"soil\"", "material = \"clay\""), "names no material");
-  require_refused(replaced("effects = [\"gravity\"]", "effects = [\"gravitation\"]"),
+  require_refused(replaced("effects = [\"gravity\", \"failure\"]", "effects = [\"gravitation\"]"),
                   "unknown effect 'gravitation'; valid: gravity");
   require_refused(kValid +
                       "\n[[bodies]]\nname = \"b\"\nmaterial = \"soil\"\nbox = { lower = [0.5, "
@@ -115,10 +125,10 @@ TEST_CASE("bad scenes are refused with file:line and the key", "[scene]") {
 }
 
 TEST_CASE("an error names the line of the offending key", "[scene]") {
-  // poisson_ratio is on line 12 of kValid (the raw string starts with a newline).
+  // poisson_ratio is on line 13 of kValid (the raw string starts with a newline).
   REQUIRE_THROWS_WITH(
       parse_scene_text(replaced("poisson_ratio = 0.3", "poisson_ratio = 0.7"), "x.toml"),
-      Catch::StartsWith("x.toml:12: materials[0].poisson_ratio = 0.7:"));
+      Catch::StartsWith("x.toml:13: materials[0].poisson_ratio = 0.7:"));
 }
 
 TEST_CASE("non-ASCII text is allowed in comments and one-line strings only", "[scene]") {
@@ -199,8 +209,8 @@ TEST_CASE("excavation parts are checked against the domain, the stages and the p
 name = "part1"
 polygon = [[0.0, 0.3], [0.4, 0.3], [0.4, 0.5], [0.0, 0.5]]
 )";
-  const std::string base =
-      replaced("effects = [\"gravity\"]", "effects = [\"gravity\", \"excavation\"]");
+  const std::string base = replaced("effects = [\"gravity\", \"failure\"]",
+                                    "effects = [\"gravity\", \"failure\", \"excavation\"]");
   const Scene s = parse_scene_text(base + part, "x.toml");
   REQUIRE(s.excavation.size() == 1);
   REQUIRE(s.excavation[0].polygon.size() == 4);
@@ -221,8 +231,9 @@ polygon = [[0.0, 0.3], [0.4, 0.3], [0.4, 0.5], [0.0, 0.5]]
 TEST_CASE("an excavation part that takes no particle is an error at build time",
           "[scene][excavation]") {
   // The block fills y in [0, 0.5]; this part lies above it, inside the domain.
-  const std::string text =
-      replaced("effects = [\"gravity\"]", "effects = [\"gravity\", \"excavation\"]") + R"(
+  const std::string text = replaced("effects = [\"gravity\", \"failure\"]",
+                                    "effects = [\"gravity\", \"failure\", \"excavation\"]") +
+                           R"(
 [[excavation]]
 name = "air"
 polygon = [[0.0, 0.7], [0.4, 0.7], [0.4, 0.9], [0.0, 0.9]]
@@ -230,4 +241,88 @@ polygon = [[0.0, 0.7], [0.4, 0.7], [0.4, 0.9], [0.0, 0.9]]
   const Scene s = parse_scene_text(text, "x.toml");
   REQUIRE_THROWS_WITH(build_simulation<2>(s),
                       Catch::Contains("excavation part 'air' takes no particle"));
+}
+
+TEST_CASE("a scene with several mistakes reports every one of them", "[scene]") {
+  std::string text = replaced("poisson_ratio = 0.3", "poisson_ratio = 0.7");
+  text.replace(text.find("density = 1800.0"), 16, "density = -1.0\ncolour = 3");
+  text.replace(text.find("steps = 10"), 10, "steps = -2");
+  text += "\n[output]\nframe_every = \"often\"\n";
+  try {
+    (void)parse_scene_text(text, "x.toml");
+    FAIL("the scene was accepted");
+  } catch (const InputErrors& e) {
+    const auto& m = e.messages();
+    REQUIRE(m.size() == 5);
+    CHECK_THAT(m[0], Catch::StartsWith("x.toml:11: materials[0].density = -1: must be > 0"));
+    CHECK_THAT(m[1], Catch::StartsWith("x.toml:14: materials[0].poisson_ratio = 0.7:"));
+    CHECK_THAT(m[2], Catch::StartsWith("x.toml:12: materials[0].colour = 3: unknown key"));
+    CHECK_THAT(m[3], Catch::StartsWith("x.toml:31: output.frame_every = 'often': expected an "
+                                       "integer"));
+    CHECK_THAT(m[4], Catch::StartsWith("x.toml:28: stages[0].steps = -2: must be >= 0"));
+  }
+}
+
+TEST_CASE("a material's keys are its model's", "[scene][materials]") {
+  // A strength on a model that never fails is a mistake, named as such.
+  require_refused(replaced("model = \"mark\"", "model = \"linear\""),
+                  "materials[0].cohesion = 10000: is a key of model 'mark', not of 'linear'");
+  require_refused(replaced("model = \"mark\"", "model = \"plastic\""),
+                  "materials[0].model = 'plastic': must be one of: linear, mie_gruneisen, mark");
+  // The failure mark needs the failure module.
+  require_refused(replaced("effects = [\"gravity\", \"failure\"]", "effects = [\"gravity\"]"),
+                  "material 'soil' has model 'mark', which needs the effect 'failure'");
+  // Mie-Gruneisen takes its own coefficients.
+  std::string mie = replaced("model = \"mark\"", "model = \"mie_gruneisen\"");
+  mie.replace(mie.find("cohesion = 1e4\nfriction_angle = 30.0"), 36, "c0 = 100.0\ns = 1.5");
+  require_refused(mie, "missing required key 'materials[0].gamma'");
+  mie.replace(mie.find("s = 1.5"), 7, "s = 1.5\ngamma = 2.0");
+  const Scene s = parse_scene_text(mie, "x.toml");
+  CHECK(s.materials[0].parameter("c0") == 100.0);
+  CHECK(ConstitutiveModel(s.materials[0]).needs_energy());
+}
+
+TEST_CASE("the parsed scene is what the file says; the walls apply when it is built",
+          "[scene][walls]") {
+  const std::string walls = kValid + R"(
+[[materials]]
+name = "wall"
+density = 2500.0
+youngs_modulus = 1e9
+poisson_ratio = 0.2
+
+[walls]
+material = "wall"
+soil = "soil"
+stiffness_ratio = 5.0
+)";
+  const Scene s = parse_scene_text(walls, "x.toml");
+  CHECK(s.materials[1].youngs_modulus == 1e9);  // as written
+  CHECK(built_materials(s)[1].youngs_modulus == 5 * 2e7);
+  CHECK(s.resolved.find("youngs_modulus = 1000000000.0") != std::string::npos);
+  // The resolved scene gives the same built materials again.
+  const Scene again = parse_scene_text(resolved_scene_toml(s), "resolved.toml");
+  CHECK(built_materials(again)[1].youngs_modulus == 5 * 2e7);
+  require_refused(kValid + "\n[walls]\nmaterial = \"steel\"\nsoil = \"soil\"\n",
+                  "walls.material = 'steel': names no material of the scene");
+}
+
+TEST_CASE("the key reference in cases/README.md is the declarations'", "[scene][docs]") {
+  std::ifstream in(std::string(IKSPH_SOURCE_DIR) + "/cases/README.md");
+  REQUIRE(in);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::vector<std::string> stale, missing;
+  (void)with_key_reference(text.str(), stale, missing);
+  INFO("run `iksph keys --write cases/README.md`");
+  CHECK(missing.empty());
+  CHECK(stale.empty());
+  // The check is real: a changed default is caught.
+  std::string edited = text.str();
+  const auto at = edited.find("| `smoothing_ratio` | `1.3` |");
+  REQUIRE(at != std::string::npos);
+  edited.replace(at, 29, "| `smoothing_ratio` | `1.5` |");
+  stale.clear();
+  (void)with_key_reference(edited, stale, missing);
+  CHECK(stale == std::vector<std::string>{"scene"});
 }

@@ -1,5 +1,6 @@
-// Kernel gradient correction (Randles & Libersky 1996; Bonet & Lok 1999), the optional effect
-// `gradient_correction`. A pass before the rates sums the moment matrix
+// The `gradient_correction` module. Kernel gradient correction (Randles & Libersky 1996; Bonet &
+// Lok 1999), the optional effect `gradient_correction`. A pass before the rates sums the moment
+// matrix
 //   M_i = -sum_j V_j x_ij (x) g_ij          (the identity inside a full support)
 // and stores its inverse. The velocity gradient then uses L_i M_i^-1, exact for linear fields
 // at free surfaces too, and the momentum, energy and continuity sums use the antisymmetric
@@ -10,6 +11,7 @@
 
 #include "engine/core/tensor.hpp"
 #include "engine/kernels/cubic_spline.hpp"
+#include "engine/modules/module_info.hpp"
 
 namespace iksph {
 
@@ -49,5 +51,18 @@ void invert_moment(std::array<Real*, symmetric_components<D>> m, Index i) {
     for (int q = p; q < D; ++q)
       m[sym_index<D>(p, q)][i] = inverse(p, q);
 }
+
+inline constexpr Field kGradientCorrectionFields[] = {Field::gradient_moment};
+
+inline constexpr ModuleInfo kGradientCorrectionModule{
+    .effect = Effect::gradient_correction,
+    .name = "gradient_correction",
+    .help =
+        "velocity gradient normalised by the kernel moment matrix (Randles-Libersky), exact "
+        "for linear fields at free surfaces",
+    .fields = kGradientCorrectionFields,
+    .keys = {},
+    .phase = std::nullopt,
+};
 
 }  // namespace iksph

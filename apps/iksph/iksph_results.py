@@ -1,4 +1,6 @@
-"""Reads a results folder's last frame with VTK's own reader (Debian's python3-vtk9)."""
+"""Reads a results folder's last frame with VTK's own reader (Debian's python3-vtk9).
+Shared by the program's scripts (iksph_failures.py) and by the tests, the benchmarks and
+the reference models, which import it from here; nothing in apps/ imports from tests/."""
 import csv
 
 import vtk

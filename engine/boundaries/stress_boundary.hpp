@@ -1,0 +1,80 @@
+// The `stress_boundary` module: bodies of role `stress_boundary` take part in the sums and
+// move like solids, but after every step their stress is reset to a prescribed state (the
+// source's section 5; DESIGN.md 1.8). A body's `surround` lays such layers, then fixed ones,
+// around it (engine/boundaries/boundary_layers.hpp), when the scene is built.
+#pragma once
+
+#include "engine/modules/module_info.hpp"
+
+namespace iksph {
+
+inline constexpr Field kStressBoundaryFields[] = {Field::prescribed_stress};
+
+inline constexpr KeySpec kStressBoundaryKeys[] = {
+    {.table = "bodies",
+     .name = "stress",
+     .kind = KeyKind::table,
+     .fallback = kOptional,
+     .unit = "Pa",
+     .help = "the state a `stress_boundary` body is reset to: `pressure` or "
+             "`geostatic` (required for that role)",
+     .default_note = "required for `stress_boundary`"},
+    {.table = "bodies.stress",
+     .name = "pressure",
+     .kind = KeyKind::number,
+     .fallback = kOptional,
+     .unit = "Pa",
+     .help = "a confining pressure, compression positive",
+     .default_note = "one of the two"},
+    {.table = "bodies.stress",
+     .name = "geostatic",
+     .kind = KeyKind::boolean,
+     .fallback = "false",
+     .help = "the `[geostatic]` profile instead of a pressure"},
+    {.table = "bodies",
+     .name = "surround",
+     .kind = KeyKind::table,
+     .fallback = kOptional,
+     .help =
+         "lays stress particles around the body's box, then fixed ones, as bodies named "
+         "`<body>: stress bottom`, `<body>: fixed left`, ... when the scene is built; needs the "
+         "effect `stress_boundary`",
+     .default_note = "none"},
+    {.table = "bodies.surround",
+     .name = "stress_layers",
+     .kind = KeyKind::integer,
+     .fallback = "5",
+     .help = "layers of stress particles",
+     .lower = at_least(1),
+     .range_note = "(the source uses 5)"},
+    {.table = "bodies.surround",
+     .name = "fixed_layers",
+     .kind = KeyKind::integer,
+     .fallback = "1",
+     .help = "layers of fixed particles outside them",
+     .lower = at_least(1)},
+    {.table = "bodies.surround",
+     .name = "pressure",
+     .kind = KeyKind::number,
+     .fallback = kOptional,
+     .unit = "Pa",
+     .help = "the layers' confining pressure, compression "
+             "positive",
+     .default_note = "one of the two"},
+    {.table = "bodies.surround",
+     .name = "geostatic",
+     .kind = KeyKind::boolean,
+     .fallback = "false",
+     .help = "the layers held at the `[geostatic]` profile instead"},
+};
+
+inline constexpr ModuleInfo kStressBoundaryModule{
+    .effect = Effect::stress_boundary,
+    .name = "stress_boundary",
+    .help = "stress particles reset to a prescribed state",
+    .fields = kStressBoundaryFields,
+    .keys = kStressBoundaryKeys,
+    .phase = Phase::boundaries,
+};
+
+}  // namespace iksph

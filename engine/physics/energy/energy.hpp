@@ -1,0 +1,21 @@
+// The `energy` module: the specific internal energy equation (DESIGN.md 1.3),
+//   de_i/dt = -1/2 sum_j m_j (S_i + S_j - Pi_ij I) : (v_ij (x) G_ij),
+// a pair term of the rates; implied by any material whose model needs it (mie_gruneisen).
+#pragma once
+
+#include "engine/modules/module_info.hpp"
+
+namespace iksph {
+
+inline constexpr Field kEnergyFields[] = {Field::energy, Field::energy_rate};
+
+inline constexpr ModuleInfo kEnergyModule{
+    .effect = Effect::energy,
+    .name = "energy",
+    .help = "specific internal energy equation (implied by a mie_gruneisen material)",
+    .fields = kEnergyFields,
+    .keys = {},
+    .phase = std::nullopt,
+};
+
+}  // namespace iksph

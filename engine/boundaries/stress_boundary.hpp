@@ -4,9 +4,27 @@
 // around it (engine/boundaries/boundary_layers.hpp), when the scene is built.
 #pragma once
 
+#include "engine/boundaries/stress_state.hpp"
 #include "engine/modules/module_info.hpp"
+#include "engine/sim/step_view.hpp"
 
 namespace iksph {
+
+// After every step a stress particle's stress is put back to its prescribed state.
+struct StressBoundaryHooks {
+  static constexpr Effect effect = Effect::stress_boundary;
+  template <int D>
+  static void after_step(const StepView<D>& s, Index i) {
+    constexpr int ND = StepView<D>::ND;
+    if (s.role[i] != role_of(Role::stress_boundary)) return;
+    Real sigma[ND], t[ND];
+    for (int k = 0; k < ND; ++k)
+      sigma[k] = s.prescribed_stress[k][i];
+    write_total_stress<D>(deviatoric_matrix<D>(sigma), s.models[s.material[i]], s.rho[i], t);
+    for (int k = 0; k < ND; ++k)
+      s.tau[k][i] = t[k];
+  }
+};
 
 inline constexpr Field kStressBoundaryFields[] = {Field::prescribed_stress};
 

@@ -3,14 +3,11 @@
 // the stress reaches the strength; how eta enters the pair sums is the scene's coupling.
 #pragma once
 
+#include "engine/failure/coupling.hpp"
 #include "engine/modules/module_info.hpp"
+#include "engine/sim/step_view.hpp"
 
 namespace iksph {
-
-// How the failure mark enters the sums (DESIGN.md 1.6): `paper` G_ij = eta_i g_ij, applied
-// per particle after the sums; `pairwise` G_ij = eta_i eta_j g_ij, per pair; `none` without
-// the failure module.
-enum class Coupling { none, paper, pairwise };
 
 inline constexpr Field kFailureFields[] = {Field::failure_mark, Field::failure_mode,
                                            Field::failure_step};
@@ -33,6 +30,20 @@ inline constexpr ModuleInfo kFailureModule{
     .fields = kFailureFields,
     .keys = kFailureKeys,
     .phase = Phase::failure,
+};
+
+// The paper coupling's eta_i scales every rate of i alike (the source's eq. 12), so it is taken
+// out of the pair sums and applied here, once per particle: a failed particle has no rate at
+// all. (The velocity gradient stays unscaled: it only feeds the stress rate, which is scaled.)
+struct FailureHooks {
+  static constexpr Effect effect = Effect::failure;
+  template <int D>
+  static void rate_factor(const StepView<D>& s, Index i, Real& own) {
+    if (s.coupling != Coupling::paper) return;
+    own = s.eta[i];
+    s.drho[i] *= own;
+    if (s.denergy) s.denergy[i] *= own;
+  }
 };
 
 }  // namespace iksph

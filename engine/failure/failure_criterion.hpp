@@ -47,7 +47,9 @@ struct Strength {
         sin_phi(std::sin(friction_angle_deg * std::numbers::pi / 180)) {}
 };
 
-inline FailureMode failure_mode(const Mat3& sigma, const Strength& strength, bool plane = false) {
+// Inlined: it runs once per particle per step, and a call passes sigma through memory.
+[[gnu::always_inline]] inline FailureMode failure_mode(const Mat3& sigma, const Strength& strength,
+                                                       bool plane = false) {
   const Vec<3> s = plane ? principal_stresses_plane(sigma) : principal_stresses(sigma);
   if (s[0] >= strength.tensile) return FailureMode::tension;
   const Real major = -s[2], minor = -s[0];  // compression positive

@@ -4,9 +4,13 @@
 #pragma once
 
 #include <array>
+#include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 #include <variant>
+#include <vector>
 
 #include "engine/core/error.hpp"
 #include "engine/materials/failure_mark.hpp"
@@ -100,5 +104,27 @@ class ConstitutiveModel {
   const ModelInfo* info_ = nullptr;
   bool updates_ = false;
 };
+
+// Calls fn(by_material) once for each model type with a stress update that some material uses:
+// by_material[k] points to material k's model if it is of that type, else is null. A pass per
+// type calls the model directly, without a dispatch per particle.
+template <class Fn>
+void for_each_stress_update(std::span<const ConstitutiveModel> models, Fn&& fn) {
+  [&]<class... Models>(std::type_identity<std::variant<Models...>>) {
+    (
+        [&] {
+          if constexpr (UpdatesStress<Models>) {
+            std::vector<const Models*> by_material;
+            bool used = false;
+            for (const auto& m : models) {
+              by_material.push_back(m.as<Models>());
+              used = used || by_material.back();
+            }
+            if (used) fn(std::as_const(by_material));
+          }
+        }(),
+        ...);
+  }(std::type_identity<MaterialModels::Variant>{});
+}
 
 }  // namespace iksph

@@ -7,6 +7,7 @@
 #include "engine/core/error.hpp"
 #include "engine/core/parallel.hpp"
 #include "engine/core/tensor.hpp"
+#include "engine/modules/step_modules.hpp"
 #include "engine/neighbours/pair_loop.hpp"
 #include "engine/physics/artificial_stress/artificial_stress.hpp"
 #include "engine/physics/gradient_correction/gradient_correction.hpp"
@@ -16,31 +17,7 @@
 
 namespace iksph {
 
-namespace {
-
-// L_i M_i^-1, with the inverse moment of gradient_correction.
-template <int D>
-Mat<D> corrected_gradient(const Mat<D>& l,
-                          const std::array<const Real*, symmetric_components<D>>& m, Index i) {
-  Mat<D> inverse;
-  for (int p = 0; p < D; ++p)
-    for (int q = p; q < D; ++q)
-      inverse(p, q) = inverse(q, p) = m[sym_index<D>(p, q)][i];
-  return l * inverse;
-}
-
-}  // namespace
-
-// Bit mask of the velocity components held at zero: all for fixed particles, the scene's
-// roller axes for others.
-struct HeldAxes {
-  static constexpr Index all = 0b111;
-  std::span<const Index> role, axes;
-  Index operator()(Index i) const {
-    if (role[i] == role_of(Role::fixed)) return all;
-    return axes.empty() ? 0 : axes[i];
-  }
-};
+namespace {}  // namespace
 
 // The positions the cell sort and the pair loop use.
 template <int D>
@@ -92,7 +69,8 @@ Simulation<D>::Simulation(ParticleStore<D> particles, std::vector<Material> mate
                        " names material " + std::to_string(mat[i]) + ", which does not exist");
   enable_fields();
   check_finite();  // a step only watches the values it writes
-  if (effects_.has(Effect::stress_boundary)) reset_stress_boundaries();
+  after_step_hooks_ = StepModules::any_after_step(view());
+  if (after_step_hooks_) after_step_hooks();
   evaluate_rates(0);  // rates of the initial state, for the first predictor
 }
 
@@ -123,11 +101,55 @@ void Simulation<D>::enable_fields() {
   }
 }
 
+// The arrays of the store and the modules' constants, for one pass over the particles. Const
+// members use it to read only.
 template <int D>
-HeldAxes Simulation<D>::held_axes() const {
-  return HeldAxes{store_.integer(Field::role), store_.has(Field::fixed_axes)
-                                                   ? store_.integer(Field::fixed_axes)
-                                                   : std::span<const Index>{}};
+StepView<D> Simulation<D>::view() const {
+  auto& store_ = const_cast<ParticleStore<D>&>(this->store_);
+  StepView<D> s;
+  constexpr int ND = StepView<D>::ND, NS = StepView<D>::NS;
+  auto real = [&](Field f, int k = 0) {
+    return store_.has(f) ? store_.real(f, k).data() : nullptr;
+  };
+  for (int d = 0; d < D; ++d) {
+    s.x[d] = real(Field::position, d);
+    s.v[d] = real(Field::velocity, d);
+    s.a[d] = real(Field::acceleration, d);
+    s.xh[d] = real(Field::half_position, d);
+    s.vh[d] = real(Field::half_velocity, d);
+  }
+  s.rho = real(Field::density);
+  s.drho = real(Field::density_rate);
+  s.rhoh = real(Field::half_density);
+  s.mass = real(Field::mass);
+  s.volume = const_cast<Real*>(volume_.data());
+  s.material = store_.integer(Field::material).data();
+  s.role = store_.integer(Field::role).data();
+  if (store_.has(Field::fixed_axes)) s.fixed_axes = store_.integer(Field::fixed_axes).data();
+  for (int k = 0; k < ND; ++k) {
+    s.tau[k] = real(Field::deviatoric_stress, k);
+    s.dtau[k] = real(Field::deviatoric_stress_rate, k);
+    s.prescribed_stress[k] = real(Field::prescribed_stress, k);
+  }
+  for (int k = 0; k < NS; ++k) {
+    s.specific_stress[k] = real(Field::specific_stress, k);
+    s.artificial_stress[k] = real(Field::artificial_stress, k);
+    s.gradient_moment[k] = real(Field::gradient_moment, k);
+  }
+  for (int k = 0; k < D * D; ++k)
+    s.velocity_gradient[k] = real(Field::velocity_gradient, k);
+  s.models = models_.data();
+  s.energy = real(Field::energy);
+  s.denergy = real(Field::energy_rate);
+  s.eta = real(Field::failure_mark);
+  s.sound_speed = real(Field::sound_speed);
+  s.gravity = parameters_.gravity;
+  s.damping = parameters_.damping;
+  s.coupling = effects_.has(Effect::failure) ? parameters_.coupling : Coupling::none;
+  s.artificial_stress_epsilon = parameters_.artificial_stress_epsilon;
+  for (int k = 0; k < kEffectCount; ++k)
+    s.on[k] = effects_.has(static_cast<Effect>(k));
+  return s;
 }
 
 template <int D>
@@ -142,19 +164,16 @@ Real Simulation<D>::allowed_time_step() const {
   const auto& ts = parameters_.time_step;
   if (ts.fixed > 0) return ts.fixed;
   const Real h = kernel_.h();
-  const HeldAxes held = held_axes();
-  std::array<const Real*, D> v, a;
-  for (int d = 0; d < D; ++d) {
-    v[d] = store_.real(Field::velocity, d).data();
-    a[d] = store_.real(Field::acceleration, d).data();
-  }
+  const StepView<D> s = view();
+  const auto& v = s.v;
+  const auto& a = s.a;
   // Inverse time scales, maximised: max over i of (c + |v|) / (C h) and sqrt(|a| / h) / C_f.
   // Both are increasing in c + |v| and |a|^2, so those are maximised and transformed once.
   const auto n = store_.size();
   const auto [fastest_signal, largest_a2] = two_maxima_over_particles(
       n,
       [&](Index i) -> std::array<Real, 2> {
-        if (held(i) == HeldAxes::all) return {0, 0};
+        if (s.held(i) == StepView<D>::all_axes) return {0, 0};
         Real v2 = 0, a2 = 0;
         for (int d = 0; d < D; ++d) {
           v2 += v[d][i] * v[d][i];
@@ -169,65 +188,35 @@ Real Simulation<D>::allowed_time_step() const {
   return 1 / inverse;
 }
 
-// Body forces, damping and the Jaumann stress rate of particle i, after the pair sums: a
-// function of i, which finish_rates runs alone and a step with its corrector in one pass.
+// The rates of particle i after the pair sums: the modules' factor on every rate and body
+// forces, the held axes, the velocity gradient the modules make and the Jaumann stress rate.
+// A function of i, which finish_rates runs alone and a step with its corrector in one pass.
 template <int D>
 auto Simulation<D>::rate_finisher(Real dt) {
-  const auto material_index = store_.integer(Field::material);
-  constexpr int ND = component_count(FieldShape::deviatoric, D);
-  const HeldAxes held = held_axes();
-  auto a = vector_field(store_, Field::acceleration);
-  const auto vh = vector_field(store_, Field::half_velocity);
-  std::array<const Real*, D * D> grad;
-  for (int k = 0; k < D * D; ++k)
-    grad[k] = store_.real(Field::velocity_gradient, k).data();
-  std::array<Real*, ND> dtau;
-  std::array<const Real*, ND> tau;
-  for (int k = 0; k < ND; ++k) {
-    dtau[k] = store_.real(Field::deviatoric_stress_rate, k).data();
-    tau[k] = store_.real(Field::deviatoric_stress, k).data();
-  }
-  const Real* eta =
-      effects_.has(Effect::failure) ? store_.real(Field::failure_mark).data() : nullptr;
-  const bool paper = eta && parameters_.coupling == Coupling::paper;
-  const Vec<D> g = effects_.has(Effect::gravity) ? parameters_.gravity : Vec<D>::Zero();
-  const Real zeta = effects_.has(Effect::damping) ? parameters_.damping : 0;
+  constexpr int ND = StepView<D>::ND;
   const Real half = Real(0.5) * dt;
-  const bool correct_gradient = effects_.has(Effect::gradient_correction);
-  std::array<const Real*, symmetric_components<D>> moment{};
-  if (correct_gradient)
-    for (int k = 0; k < symmetric_components<D>; ++k)
-      moment[k] = store_.real(Field::gradient_moment, k).data();
-
-  auto drho = store_.real(Field::density_rate);
-  Real* de = effects_.has(Effect::energy) ? store_.real(Field::energy_rate).data() : nullptr;
-
-  return [=, this](Index i) {
-    // Under the paper coupling every rate of i carries eta_i (the source's eq. 12): the pair
-    // sums took it out, it comes in here; a failed particle has no rate at all.
-    const Real own = paper ? eta[i] : 1;
-    // (The velocity gradient is left unscaled: it only feeds the stress rate, scaled below.)
-    if (paper) {
-      drho[i] *= own;
-      if (de) de[i] *= own;
-    }
+  return [s = view(), half](Index i) {
+    Real own = 1;
+    StepModules::rate_factor(s, i, own);
+    Vec<D> b = Vec<D>::Zero();
+    StepModules::body_force(s, i, b);
     for (int d = 0; d < D; ++d)
-      a[d][i] = own * a[d][i] + own * (g[d] - zeta * vh[d][i]);
-    const Index mask = held(i);
+      s.a[d][i] = own * s.a[d][i] + own * b[d];
+    const Index mask = s.held(i);
     for (int d = 0; d < D; ++d)
-      if ((mask >> d) & 1) a[d][i] = 0;
+      if ((mask >> d) & 1) s.a[d][i] = 0;
     Mat<D> l;
     for (int p = 0; p < D; ++p)
       for (int q = 0; q < D; ++q)
-        l(p, q) = grad[p * D + q][i];
-    if (correct_gradient) l = corrected_gradient<D>(l, moment, i);
+        l(p, q) = s.velocity_gradient[p * D + q][i];
+    StepModules::velocity_gradient(s, i, l);
     Real t[ND];
     for (int k = 0; k < ND; ++k)
-      t[k] = tau[k][i] + half * dtau[k][i];
+      t[k] = s.tau[k][i] + half * s.dtau[k][i];
     Real out[ND];
-    jaumann_stress_rate<D>(l, t, models_[material_index[i]].shear_modulus(), out);
+    jaumann_stress_rate<D>(l, t, s.models[s.material[i]].shear_modulus(), out);
     for (int k = 0; k < ND; ++k)
-      dtau[k][i] = own * out[k];
+      s.dtau[k][i] = own * out[k];
   };
 }
 
@@ -237,42 +226,24 @@ auto Simulation<D>::rate_finisher(Real dt) {
 // largest squared displacement |v_half dt|^2.
 template <int D>
 auto Simulation<D>::corrector(Real dt) {
-  constexpr int ND = component_count(FieldShape::deviatoric, D);
-  const HeldAxes held = held_axes();
-  auto x = vector_field(store_, Field::position);
-  auto v = vector_field(store_, Field::velocity);
-  const auto vh = vector_field(store_, Field::half_velocity);
-  const auto a = vector_field(store_, Field::acceleration);
-  auto rho = store_.real(Field::density);
-  const auto drho = store_.real(Field::density_rate);
-  std::array<Real*, ND> tau, dtau;
-  for (int k = 0; k < ND; ++k) {
-    tau[k] = store_.real(Field::deviatoric_stress, k).data();
-    dtau[k] = store_.real(Field::deviatoric_stress_rate, k).data();
-  }
-  const bool energy = effects_.has(Effect::energy);
-  Real* e = energy ? store_.real(Field::energy).data() : nullptr;
-  const Real* de = energy ? store_.real(Field::energy_rate).data() : nullptr;
-  return [=](Index i) {
-    const Index mask = held(i);
+  constexpr int ND = StepView<D>::ND;
+  return [s = view(), dt](Index i) {
+    const Index mask = s.held(i);
     Real written = 0, v2 = 0;
     for (int d = 0; d < D; ++d) {
       const bool moves = !((mask >> d) & 1);
-      x[d][i] = moves ? x[d][i] + dt * vh[d][i] : x[d][i];
-      v[d][i] = moves ? v[d][i] + dt * a[d][i] : v[d][i];
-      written += (x[d][i] - x[d][i]) + (v[d][i] - v[d][i]);
-      v2 += vh[d][i] * vh[d][i];
+      s.x[d][i] = moves ? s.x[d][i] + dt * s.vh[d][i] : s.x[d][i];
+      s.v[d][i] = moves ? s.v[d][i] + dt * s.a[d][i] : s.v[d][i];
+      written += (s.x[d][i] - s.x[d][i]) + (s.v[d][i] - s.v[d][i]);
+      v2 += s.vh[d][i] * s.vh[d][i];
     }
-    rho[i] += dt * drho[i];
-    written += rho[i] - rho[i];
+    s.rho[i] += dt * s.drho[i];
+    written += s.rho[i] - s.rho[i];
     for (int k = 0; k < ND; ++k) {
-      tau[k][i] += dt * dtau[k][i];
-      written += tau[k][i] - tau[k][i];
+      s.tau[k][i] += dt * s.dtau[k][i];
+      written += s.tau[k][i] - s.tau[k][i];
     }
-    if (energy) {
-      e[i] += dt * de[i];
-      written += e[i] - e[i];
-    }
+    StepModules::correct(s, i, dt, written);
     return SumAndMax{written, v2 * dt * dt};
   };
 }
@@ -304,7 +275,7 @@ void Simulation<D>::step() {
   time_ += dt;
   last_dt_ = dt;
   ++steps_;
-  if (effects_.has(Effect::stress_boundary)) reset_stress_boundaries();
+  if (after_step_hooks_) after_step_hooks();
   if (stress_updates_) update_stresses();
   auto scope = timer_.measure(Phase::checks);
   // The corrector's pass found any non-finite value it wrote and any move beyond the limit;
@@ -343,14 +314,11 @@ void Simulation<D>::sort_by_predicted_positions(Real dt) {
   const PositionView<D> keys = mid_step_positions();
   {
     auto scope = timer_.measure(Phase::cells);
-    const HeldAxes held = held_axes();
-    std::array<const Real*, D> x, v;
-    for (int d = 0; d < D; ++d) {
-      x[d] = store_.real(Field::position, d).data();
-      v[d] = store_.real(Field::velocity, d).data();
-    }
+    const StepView<D> s = view();
+    const auto& x = s.x;
+    const auto& v = s.v;
     for_each_particle_simd(store_.size(), [&](Index i) {
-      const Index mask = held(i);
+      const Index mask = s.held(i);
       for (int d = 0; d < D; ++d)
         predicted[d][i] = x[d][i] + ((mask >> d) & 1 ? 0 : Real(0.5) * dt * v[d][i]);
     });
@@ -360,73 +328,39 @@ void Simulation<D>::sort_by_predicted_positions(Real dt) {
   grid_.sort(store_, keys);
 }
 
+// The mid-step state the pair loop reads: positions, velocities, densities, sigma / rho^2 and
+// the modules' per-particle inputs.
 template <int D>
 void Simulation<D>::predict_mid_step(Real dt) {
-  const auto material_index = store_.integer(Field::material);
-  constexpr int NS = symmetric_components<D>;
-  constexpr int ND = component_count(FieldShape::deviatoric, D);
+  constexpr int ND = StepView<D>::ND;
   const Real half = Real(0.5) * dt;
-  const HeldAxes held = held_axes();
-  auto xh = vector_field(store_, Field::half_position);
-  auto vh = vector_field(store_, Field::half_velocity);
-  auto rhoh = store_.real(Field::half_density);
-  Real* sound = store_.has(Field::sound_speed) ? store_.real(Field::sound_speed).data() : nullptr;
-  std::array<Real*, NS> specific;
-  for (int k = 0; k < NS; ++k)
-    specific[k] = store_.real(Field::specific_stress, k).data();
-  std::array<const Real*, ND> tau, dtau;
-  for (int k = 0; k < ND; ++k) {
-    tau[k] = store_.real(Field::deviatoric_stress, k).data();
-    dtau[k] = store_.real(Field::deviatoric_stress_rate, k).data();
-  }
-  std::array<const Real*, D> x, v, a;
-  for (int d = 0; d < D; ++d) {
-    x[d] = store_.real(Field::position, d).data();
-    v[d] = store_.real(Field::velocity, d).data();
-    a[d] = store_.real(Field::acceleration, d).data();
-  }
-  const auto rho = store_.real(Field::density);
-  const auto drho = store_.real(Field::density_rate);
-  const bool energy = effects_.has(Effect::energy);
-  const bool art_stress = effects_.has(Effect::artificial_stress);
-  const Real* e = energy ? store_.real(Field::energy).data() : nullptr;
-  const Real* de = energy ? store_.real(Field::energy_rate).data() : nullptr;
-  std::array<Real*, NS> art{};
-  if (art_stress)
-    for (int k = 0; k < NS; ++k)
-      art[k] = store_.real(Field::artificial_stress, k).data();
-  const Real eps = parameters_.artificial_stress_epsilon;
-  const auto mass = store_.real(Field::mass);
   volume_.resize(store_.size());
-
+  const StepView<D> s = view();
   for_each_particle_simd(store_.size(), [&](Index i) {
-    const Index mask = held(i);
+    const Index mask = s.held(i);
     for (int d = 0; d < D; ++d) {
       const bool fixed = (mask >> d) & 1;
-      xh[d][i] = fixed ? x[d][i] : x[d][i] + half * v[d][i];
-      vh[d][i] = fixed ? 0 : v[d][i] + half * a[d][i];
+      s.xh[d][i] = fixed ? s.x[d][i] : s.x[d][i] + half * s.v[d][i];
+      s.vh[d][i] = fixed ? 0 : s.v[d][i] + half * s.a[d][i];
     }
-    const Real r = rho[i] + half * drho[i];
-    rhoh[i] = r;
-    volume_[i] = mass[i] / r;
-    const ConstitutiveModel& m = models_[material_index[i]];
-    if (sound) sound[i] = m.wave_speed();
+    const Real r = s.rho[i] + half * s.drho[i];
+    s.rhoh[i] = r;
+    s.volume[i] = s.mass[i] / r;
+    const ConstitutiveModel& m = s.models[s.material[i]];
+    if (s.sound_speed) s.sound_speed[i] = m.wave_speed();
     Real t[ND];
     for (int k = 0; k < ND; ++k)
-      t[k] = tau[k][i] + half * dtau[k][i];
-    const Real p = m.pressure(r, energy ? e[i] + half * de[i] : 0);
+      t[k] = s.tau[k][i] + half * s.dtau[k][i];
+    Real energy = 0;
+    StepModules::mid_step(s, i, half, energy);
+    const Real p = m.pressure(r, energy);
     Mat<D> sigma = in_plane<D>(deviatoric_matrix<D>(t));
     sigma.diagonal().array() -= p;
     const Real inv_r2 = 1 / (r * r);
     for (int p1 = 0; p1 < D; ++p1)
       for (int q = p1; q < D; ++q)
-        specific[sym_index<D>(p1, q)][i] = sigma(p1, q) * inv_r2;
-    if (art_stress) {
-      const Mat<D> rs = artificial_stress_tensor<D>(sigma, r, eps);
-      for (int p1 = 0; p1 < D; ++p1)
-        for (int q = p1; q < D; ++q)
-          art[sym_index<D>(p1, q)][i] = rs(p1, q);
-    }
+        s.specific_stress[sym_index<D>(p1, q)][i] = sigma(p1, q) * inv_r2;
+    StepModules::stress(s, i, sigma, r);
   });
 }
 
@@ -534,30 +468,12 @@ void Simulation<D>::finish_rates(Real dt) {
   for_each_particle_simd(store_.size(), rate_finisher(dt));
 }
 
-// Stress particles take part in the sums and move like solids, but after every step their
-// stress is put back to the prescribed state (the source's section 5).
+// The modules' after-step hooks (the stress boundaries' reset, the source's section 5).
 template <int D>
-void Simulation<D>::reset_stress_boundaries() {
-  const auto material_index = store_.integer(Field::material);
+void Simulation<D>::after_step_hooks() {
   auto scope = timer_.measure(Phase::boundaries);
-  constexpr int ND = component_count(FieldShape::deviatoric, D);
-  const auto role = store_.integer(Field::role);
-  auto rho = store_.real(Field::density);
-  std::array<Real*, ND> tau;
-  std::array<const Real*, ND> prescribed;
-  for (int k = 0; k < ND; ++k) {
-    tau[k] = store_.real(Field::deviatoric_stress, k).data();
-    prescribed[k] = store_.real(Field::prescribed_stress, k).data();
-  }
-  for_each_particle(store_.size(), [&](Index i) {
-    if (role[i] != role_of(Role::stress_boundary)) return;
-    Real sigma[ND], t[ND];
-    for (int k = 0; k < ND; ++k)
-      sigma[k] = prescribed[k][i];
-    write_total_stress<D>(deviatoric_matrix<D>(sigma), models_[material_index[i]], rho[i], t);
-    for (int k = 0; k < ND; ++k)
-      tau[k][i] = t[k];
-  });
+  const StepView<D> s = view();
+  for_each_particle(store_.size(), [&](Index i) { StepModules::after_step(s, i); });
 }
 
 // After the corrector: each particle's material model updates its stress (the failure mark
@@ -579,7 +495,11 @@ void Simulation<D>::update_stresses() {
     s.failure_step = store_.integer(Field::failure_step).data();
   }
   s.step = static_cast<Index>(steps_);
-  for_each_particle(store_.size(), [&](Index i) { models_[material_index[i]].update(s, i); });
+  for_each_stress_update(models_, [&](const auto& by_material) {
+    for_each_particle(store_.size(), [&](Index i) {
+      if (const auto* model = by_material[material_index[i]]) model->update(s, i);
+    });
+  });
 }
 
 template <int D>

@@ -17,6 +17,7 @@
 #include "engine/modules/registry.hpp"
 #include "engine/neighbours/cell_grid.hpp"
 #include "engine/sim/parameters.hpp"
+#include "engine/sim/step_view.hpp"
 
 namespace iksph {
 
@@ -26,8 +27,6 @@ struct Energies {
   Real potential = 0;  // -sum m g . x, only with gravity
   Real total() const { return kinetic + internal + potential; }
 };
-
-struct HeldAxes;
 
 template <int D>
 class Simulation {
@@ -88,7 +87,7 @@ class Simulation {
   Real pressure(Index i) const;
 
  private:
-  HeldAxes held_axes() const;
+  StepView<D> view() const;
   void enable_fields();
   // The rates of the state dt / 2 ahead: sum_pair_rates' pair sums, then finish_rates.
   void evaluate_rates(Real dt);
@@ -115,12 +114,13 @@ class Simulation {
   void check_overlap();
   // The stress update of every material whose model has one (model_info.hpp).
   void update_stresses();
-  void reset_stress_boundaries();
+  void after_step_hooks();
 
   ParticleStore<D> store_;
   std::vector<Material> materials_;
   std::vector<ConstitutiveModel> models_;  // one per material, constants worked out once
   bool stress_updates_ = false;            // some material's model updates its stress
+  bool after_step_hooks_ = false;          // some module that is on has an after-step hook
   std::vector<Real> volume_;  // m / rho at mid-step, for the pair loop (after the sort)
   EffectSet effects_;
   PhysicsParameters<D> parameters_;

@@ -8,6 +8,7 @@
 
 #include "engine/core/tensor.hpp"
 #include "engine/modules/module_info.hpp"
+#include "engine/sim/step_view.hpp"
 
 namespace iksph {
 
@@ -22,6 +23,18 @@ Mat<D> artificial_stress_tensor(const Mat<D>& sigma, Real rho, Real epsilon) {
   const Mat<D>& q = eigen.eigenvectors();
   return q * principal.asDiagonal() * q.transpose();
 }
+
+// Per particle, at mid-step, R_i from the mid-step stress; the pair term is RatePair's.
+struct ArtificialStressHooks {
+  static constexpr Effect effect = Effect::artificial_stress;
+  template <int D>
+  static void stress(const StepView<D>& s, Index i, const Mat<D>& sigma, Real rho) {
+    const Mat<D> r = artificial_stress_tensor<D>(sigma, rho, s.artificial_stress_epsilon);
+    for (int p = 0; p < D; ++p)
+      for (int q = p; q < D; ++q)
+        s.artificial_stress[sym_index<D>(p, q)][i] = r(p, q);
+  }
+};
 
 inline constexpr Field kArtificialStressFields[] = {Field::artificial_stress};
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "engine/modules/module_info.hpp"
+#include "engine/sim/step_view.hpp"
 
 namespace iksph {
 
@@ -23,6 +24,16 @@ inline constexpr ModuleInfo kDampingModule{
     .fields = {},
     .keys = kDampingKeys,
     .phase = std::nullopt,
+};
+
+// The runner switches damping on and off per stage (Simulation::parameters().damping).
+struct DampingHooks {
+  static constexpr Effect effect = Effect::damping;
+  template <int D>
+  static void body_force(const StepView<D>& s, Index i, Vec<D>& b) {
+    for (int d = 0; d < D; ++d)
+      b[d] -= s.damping * s.vh[d][i];
+  }
 };
 
 }  // namespace iksph

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "engine/modules/module_info.hpp"
+#include "engine/sim/step_view.hpp"
 
 namespace iksph {
 
@@ -16,6 +17,21 @@ inline constexpr ModuleInfo kEnergyModule{
     .fields = kEnergyFields,
     .keys = {},
     .phase = std::nullopt,
+};
+
+// The energy's pair term is RatePair's; per particle it has its mid-step value for the
+// pressure and its own corrector.
+struct EnergyHooks {
+  static constexpr Effect effect = Effect::energy;
+  template <int D>
+  static void mid_step(const StepView<D>& s, Index i, Real half, Real& energy) {
+    energy = s.energy[i] + half * s.denergy[i];
+  }
+  template <int D>
+  static void correct(const StepView<D>& s, Index i, Real dt, Real& written) {
+    s.energy[i] += dt * s.denergy[i];
+    written += s.energy[i] - s.energy[i];
+  }
 };
 
 }  // namespace iksph

@@ -12,6 +12,7 @@
 #include "engine/core/tensor.hpp"
 #include "engine/kernels/cubic_spline.hpp"
 #include "engine/modules/module_info.hpp"
+#include "engine/sim/step_view.hpp"
 
 namespace iksph {
 
@@ -51,6 +52,20 @@ void invert_moment(std::array<Real*, symmetric_components<D>> m, Index i) {
     for (int q = p; q < D; ++q)
       m[sym_index<D>(p, q)][i] = inverse(p, q);
 }
+
+// Per particle, the velocity gradient L_i M_i^-1 that feeds the stress rate; the moments are
+// summed by a pass before the rates (Simulation), the corrected pair gradient is RatePair's.
+struct GradientCorrectionHooks {
+  static constexpr Effect effect = Effect::gradient_correction;
+  template <int D>
+  static void velocity_gradient(const StepView<D>& s, Index i, Mat<D>& l) {
+    Mat<D> inverse;
+    for (int p = 0; p < D; ++p)
+      for (int q = p; q < D; ++q)
+        inverse(p, q) = inverse(q, p) = s.gradient_moment[sym_index<D>(p, q)][i];
+    l = l * inverse;
+  }
+};
 
 inline constexpr Field kGradientCorrectionFields[] = {Field::gradient_moment};
 

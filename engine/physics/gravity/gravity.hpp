@@ -3,6 +3,7 @@
 #pragma once
 
 #include "engine/modules/module_info.hpp"
+#include "engine/sim/step_view.hpp"
 
 namespace iksph {
 
@@ -22,6 +23,14 @@ inline constexpr ModuleInfo kGravityModule{
     .fields = {},
     .keys = kGravityKeys,
     .phase = std::nullopt,
+};
+
+struct GravityHooks {
+  static constexpr Effect effect = Effect::gravity;
+  template <int D>
+  static void body_force(const StepView<D>& s, Index, Vec<D>& b) {
+    b += s.gravity;
+  }
 };
 
 }  // namespace iksph

@@ -19,6 +19,7 @@
 #include "engine/core/error.hpp"
 #include "engine/core/types.hpp"
 #include "engine/neighbours/pair_functor.hpp"
+#include "engine/neighbours/pair_loop.hpp"
 
 namespace iksph {
 
@@ -138,5 +139,23 @@ struct CrackFilter {
     if (!cut(i, p.j)) inner(o, i, p);
   }
 };
+
+// The scene's cracks and which particles lie within the support of one, for a traversal.
+template <int D>
+struct CrackCut {
+  const std::vector<CrackOf<D>>* cracks = nullptr;
+  const std::uint8_t* near = nullptr;
+};
+
+// for_each_pair over the pairs no crack cuts; with no cracks, over all of them.
+template <int D, class PairFn>
+std::size_t for_each_uncut_pair(const CellGrid<D>& grid, const PositionView<D>& positions,
+                                Real support, PairFn&& fn, const CrackCut<D>& cut) {
+  if (!cut.cracks || cut.cracks->empty()) return for_each_pair(grid, positions, support, fn);
+  CrackFilter<std::decay_t<PairFn>, D> filter{fn, cut.cracks, cut.near};
+  for (int d = 0; d < D; ++d)
+    filter.x[d] = positions.x[d];
+  return for_each_pair(grid, positions, support, filter);
+}
 
 }  // namespace iksph

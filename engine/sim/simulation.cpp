@@ -11,8 +11,7 @@
 #include "engine/neighbours/pair_loop.hpp"
 #include "engine/physics/artificial_stress/artificial_stress.hpp"
 #include "engine/physics/gradient_correction/gradient_correction.hpp"
-#include "engine/physics/rate_pair.hpp"
-#include "engine/physics/rate_pair_lanes.hpp"
+#include "engine/physics/rate_terms.hpp"
 #include "engine/physics/stress_rate.hpp"
 
 namespace iksph {
@@ -31,14 +30,7 @@ PositionView<D> Simulation<D>::mid_step_positions() const {
 template <int D>
 template <class PairFn>
 std::size_t Simulation<D>::pairs_with(PairFn&& fn) {
-  const PositionView<D> positions = mid_step_positions();
-  if (!cracks_.empty()) {
-    CrackFilter<std::decay_t<PairFn>, D> filter{fn, &cracks_, near_crack_.data()};
-    for (int d = 0; d < D; ++d)
-      filter.x[d] = positions.x[d];
-    return for_each_pair(grid_, positions, kernel_.support(), filter);
-  }
-  return for_each_pair(grid_, positions, kernel_.support(), fn);
+  return for_each_uncut_pair(grid_, mid_step_positions(), kernel_.support(), fn, crack_cut());
 }
 
 template <int D>
@@ -412,16 +404,8 @@ void Simulation<D>::accumulate_pair_terms() {
   with_pair_terms(effects_.has(Effect::viscosity), effects_.has(Effect::artificial_stress),
                   effects_.has(Effect::energy), coupling, effects_.has(Effect::gradient_correction),
                   [&]<class Terms>() {
-#if IKSPH_RATE_PAIR_LANES
-                    if constexpr (rate_pair_in_lanes<D, Terms>)
-                      if (cracks_.empty()) {  // the crack filter takes pairs one by one
-                        pair_evaluations_ +=
-                            for_each_pair(grid_, mid_step_positions(), kernel_.support(),
-                                          RatePairLanes<Terms>(data, kernel_));
-                        return;
-                      }
-#endif
-                    pair_evaluations_ += pairs_with(RatePair<D, Terms>{data, kernel_});
+                    pair_evaluations_ += sum_rate_terms<D, Terms>(grid_, mid_step_positions(), data,
+                                                                  kernel_, crack_cut());
                   });
 }
 

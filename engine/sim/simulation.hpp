@@ -97,6 +97,7 @@ class Simulation {
   void accumulate_pair_terms();
   void compute_inverse_moments();
   void mark_near_cracks();
+  CrackCut<D> crack_cut() const { return {&cracks_, near_crack_.data()}; }
   // Runs the pair loop with fn, through the crack filter when there are cracks.
   template <class PairFn>
   std::size_t pairs_with(PairFn&& fn);

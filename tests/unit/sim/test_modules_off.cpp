@@ -1,0 +1,87 @@
+// A module that is off costs nothing at the Simulation level: it allocates no field and its
+// passes do not run (no phase of its own is ever timed). With it on, both appear, so the test
+// can fail.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+
+#include "tests/support/bodies.hpp"
+
+using namespace iksph;
+
+namespace {
+
+Simulation<2> block(EffectSet effects, Material material = test::soft_solid()) {
+  PhysicsParameters<2> parameters;
+  parameters.dx = 0.01;
+  parameters.gravity = Vec<2>(0, -9.81);
+  Simulation<2> sim(test::square(10, 0.01), {material}, effects, parameters);
+  sim.timer().record_trace(true);
+  for (int s = 0; s < 20; ++s)
+    sim.step();
+  return sim;
+}
+
+bool timed(Simulation<2>& sim, Phase phase) {
+  const auto& trace = sim.timer().trace();
+  return std::any_of(trace.begin(), trace.end(),
+                     [&](const TraceEvent& e) { return e.phase == phase; });
+}
+
+}  // namespace
+
+TEST_CASE("with every module off only the skeleton's fields exist", "[sim][modules]") {
+  Simulation<2> sim = block({});
+  std::vector<Field> expected{Field::id,
+                              Field::material,
+                              Field::role,
+                              Field::position,
+                              Field::velocity,
+                              Field::density,
+                              Field::mass,
+                              Field::initial_position,
+                              Field::deviatoric_stress,
+                              Field::density_rate,
+                              Field::acceleration,
+                              Field::deviatoric_stress_rate,
+                              Field::half_position,
+                              Field::half_velocity,
+                              Field::half_density,
+                              Field::specific_stress,
+                              Field::velocity_gradient};
+  std::sort(expected.begin(), expected.end());
+  CHECK(sim.particles().enabled_fields() == expected);
+  CHECK_FALSE(timed(sim, Phase::failure));
+  CHECK_FALSE(timed(sim, Phase::boundaries));
+  CHECK(timed(sim, Phase::pairs));  // the trace does record what runs
+}
+
+TEST_CASE("each module's fields come with it and with nothing else", "[sim][modules]") {
+  for (const ModuleInfo& m : kModules) {
+    if (m.effect == Effect::excavation || m.effect == Effect::cracks) continue;  // need data
+    INFO("module " << m.name);
+    Simulation<2> sim = block({m.effect});
+    const auto fields = sim.particles().enabled_fields();
+    for (Field f : m.fields)
+      CHECK(std::count(fields.begin(), fields.end(), f) == 1);
+    for (const ModuleInfo& other : kModules)
+      if (other.effect != m.effect)
+        for (Field f : other.fields)
+          if (std::find(m.fields.begin(), m.fields.end(), f) == m.fields.end())
+            CHECK(std::count(fields.begin(), fields.end(), f) == 0);
+  }
+}
+
+TEST_CASE("a module's pass runs only when it is on and has work", "[sim][modules]") {
+  // failure on, but no material marks failure: no pass; a `mark` material: the pass runs.
+  Simulation<2> unmarked = block({Effect::failure});
+  CHECK_FALSE(timed(unmarked, Phase::failure));
+  Material weak = test::soft_solid();
+  weak.model = "mark";
+  weak.set("cohesion", 1e9);
+  Simulation<2> marked = block({Effect::failure}, weak);
+  CHECK(timed(marked, Phase::failure));
+  // stress_boundary on: its after-step pass runs.
+  Simulation<2> bounded = block({Effect::stress_boundary});
+  CHECK(timed(bounded, Phase::boundaries));
+}

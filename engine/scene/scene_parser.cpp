@@ -363,10 +363,12 @@ void read_walls(const TomlReader& root, Scene& scene) {
   walls.material = w.string(key(kWallKeys, "material"));
   walls.soil = w.string(key(kWallKeys, "soil"));
   walls.stiffness_ratio = w.number(key(kWallKeys, "stiffness_ratio"));
-  for (const auto& [name, key_name] : {std::pair{walls.soil, "soil"}, {walls.material, "material"}})
-    if (w.has(key_name) && std::none_of(scene.materials.begin(), scene.materials.end(),
-                                        [&](const Material& m) { return m.name == name; }))
-      w.fail(key_name, "names no material of the scene");
+  for (const auto& named : {std::pair{walls.soil, "soil"}, {walls.material, "material"}}) {
+    const std::string& name = named.first;
+    if (w.has(named.second) && std::none_of(scene.materials.begin(), scene.materials.end(),
+                                            [&](const Material& m) { return m.name == name; }))
+      w.fail(named.second, "names no material of the scene");
+  }
   w.reject_unknown_keys({kWallKeys});
   scene.walls = walls;
 }

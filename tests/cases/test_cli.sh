@@ -45,6 +45,21 @@ printf '\x00\x01\x02garbage' > "$work/binary.toml"
 expect_refusal "binary garbage" "binary data" "$work/binary.toml"
 expect_refusal "bad option" "unknown option --frobnicate" "$src/cases/geostatic_column.toml" --frobnicate
 
+# Several mistakes in one scene: every one on a line of its own, in the file's order of tables.
+out=$("$iksph" run "$src/cases/geostatic_column.toml" --out "$work/bad" --quiet \
+  --set materials.soil.poisson_ratio=0.7 --set time_step.cfl=2.0 --set output.history_every=0 2>&1)
+rc=$?
+[ $rc -eq 2 ] || fail "several mistakes: exit $rc, expected 2"
+[ "$(echo "$out" | wc -l)" -eq 3 ] || fail "several mistakes: expected 3 lines, got: $out"
+for part in "poisson_ratio = 0.7" "time_step.cfl = 2" "output.history_every = 0"; do
+  echo "$out" | grep -q "^iksph: .*$part" || fail "several mistakes: no line for '$part' in: $out"
+done
+[ -e "$work/bad" ] && fail "several mistakes: wrote $work/bad" && rm -rf "$work/bad"
+
+# The key reference: printed, and cases/README.md agrees with it.
+"$iksph" keys | grep -q "^| \`smoothing_ratio\` | \`1.3\` |" || fail "keys: no smoothing_ratio row"
+"$iksph" keys --check "$src/cases/README.md" > /dev/null || fail "keys --check cases/README.md"
+
 "$iksph" check "$src/cases/geostatic_column.toml" > "$work/check.txt" || fail "check exited $?"
 grep -q "particles: 1908" "$work/check.txt" || fail "check: particle count"
 grep -q "estimated wall time" "$work/check.txt" || fail "check: estimate"

@@ -12,7 +12,7 @@ namespace {
 
 constexpr char kMagic[8] = {'I', 'K', 'S', 'P', 'H', 'C', 'K', 'P'};
 // Format 2 records the bytes of a real number: a float build's checkpoint is not a double's.
-constexpr std::uint32_t kFormat = 2;
+constexpr std::uint32_t kFormat = 3;  // 3: each field's component count after its name
 
 Field field_named(const std::string& name, const std::string& what) {
   for (int k = 0; k < kFieldCount; ++k)
@@ -28,10 +28,12 @@ void put_particles(ByteWriter& out, const ParticleStore<D>& store) {
   out.put<std::int64_t>(store.next_id());
   const auto fields = store.enabled_fields();
   out.put<std::uint32_t>(fields.size());
-  for (Field f : fields)
+  for (Field f : fields) {
     out.put_string(info(f).name);
+    out.put<std::uint32_t>(store.components(f));
+  }
   for (Field f : fields)
-    for (int k = 0; k < component_count(f, D); ++k) {
+    for (int k = 0; k < store.components(f); ++k) {
       if (info(f).type == FieldType::real)
         out.put_array(store.real(f, k));
       else
@@ -47,11 +49,21 @@ ParticleStore<D> get_particles(ByteReader& in, const std::string& what) {
   const auto field_count = in.get<std::uint32_t>();
   if (n < 0 || n > std::numeric_limits<Index>::max() || next_id < n || field_count > kFieldCount)
     throw InputError(what + ": the particle count or field list is not valid");
-  for (std::uint32_t k = 0; k < field_count; ++k)
-    store.enable(field_named(in.get_string(), what));
+  for (std::uint32_t k = 0; k < field_count; ++k) {
+    const Field f = field_named(in.get_string(), what);
+    const auto components = in.get<std::uint32_t>();
+    const bool fixed = info(f).shape != FieldShape::model;
+    if ((fixed && components != static_cast<std::uint32_t>(component_count(f, D))) ||
+        components < 1 || components > static_cast<std::uint32_t>(kMaxComponents))
+      throw InputError(what + ": field '" + std::string(info(f).name) + "' has " +
+                       std::to_string(components) + " components, which is not valid");
+    if (store.has(f) && store.components(f) != static_cast<int>(components))
+      throw InputError(what + ": field '" + std::string(info(f).name) + "' is listed twice");
+    store.enable(f, fixed ? 0 : static_cast<int>(components));
+  }
   store.resize_for_restore(static_cast<Index>(n), static_cast<Index>(next_id));
   for (Field f : store.enabled_fields())
-    for (int k = 0; k < component_count(f, D); ++k) {
+    for (int k = 0; k < store.components(f); ++k) {
       if (info(f).type == FieldType::real)
         in.get_array(store.real(f, k));
       else

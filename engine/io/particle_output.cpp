@@ -34,6 +34,22 @@ Mat3 total_stress(const Simulation<D>& sim, Index i) {
 
 }  // namespace
 
+// Component c of Field::model_state by the names the scene's models give it ("a/b" when two
+// models give it different names).
+template <int D>
+std::string model_state_name(const Simulation<D>& sim, int c) {
+  std::string name;
+  for (const ConstitutiveModel& m : sim.models()) {
+    if (static_cast<int>(m.info().state.size()) <= c) continue;
+    const std::string_view own = m.info().state[c].name;
+    if (name.empty())
+      name = own;
+    else if (("/" + name + "/").find("/" + std::string(own) + "/") == std::string::npos)
+      name += "/" + std::string(own);
+  }
+  return name;
+}
+
 template <int D>
 ParticleOutput particle_output(const Simulation<D>& sim) {
   const auto& s = sim.particles();
@@ -73,6 +89,11 @@ ParticleOutput particle_output(const Simulation<D>& sim) {
     return c < D ? s.real(Field::position, c)[i] - s.real(Field::initial_position, c)[i] : 0.0;
   });
   add_real("density", 1, [&](Index i, int) { return s.real(Field::density)[i]; });
+  // The models' state, one array per component, named as the models name them.
+  if (s.has(Field::model_state))
+    for (int c = 0; c < s.components(Field::model_state); ++c)
+      add_real(model_state_name(sim, c), 1,
+               [&, c](Index i, int) { return s.real(Field::model_state, c)[i]; });
   add_real("pressure", 1, [&](Index i, int) { return sim.pressure(i); });
   // Voigt order xx, yy, zz, xy, yz, zx, as ParaView's tensor arrays expect.
   add_real("stress", 6, [&](Index i, int c) {
@@ -104,7 +125,7 @@ std::uint64_t state_hash(const Simulation<D>& sim) {
       if (info(f).type == FieldType::integer) {
         mix(&s.integer(f)[i], sizeof(Index));
       } else {
-        for (int c = 0; c < component_count(f, D); ++c)
+        for (int c = 0; c < s.components(f); ++c)
           mix(&s.real(f, c)[i], sizeof(Real));
       }
     }

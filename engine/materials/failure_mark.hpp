@@ -66,7 +66,7 @@ class FailureMark {
     if (s.failure_mark[i] == 0) return;
     if (s.role[i] != role_of(Role::solid) && s.role[i] != role_of(Role::wall)) return;
     Mat3 sigma = s.deviator(i);
-    sigma.diagonal().array() -= elastic_.pressure(s.density[i], s.energy ? s.energy[i] : 0);
+    sigma.diagonal().array() -= s.pressure(i, elastic_);
     const FailureMode mode = failure_mode(sigma, strength_, D == 2);
     if (mode == FailureMode::intact) return;
     s.failure_mark[i] = 0;

@@ -5,8 +5,10 @@
 // and, where the model does more than elastic response after the step (a return map to a
 // yield surface, the failure mark), a stress update run once per step after the corrector:
 //   template <int D> void update(const StressUpdate<D>&, Index i) const;
-// It may rewrite the deviatoric stress, the pressure shift (so that pressure is state a
-// model can write, not only a function of density) and its own state fields.
+// It may rewrite the deviatoric stress, the pressure shift (Field::pressure_shift, so that the
+// pressure is state a model can write, not only a function of density: p = p(rho, e) + shift)
+// and its own state (Field::model_state, the components it names in `state`). A model needs
+// no field of the catalogue of its own: declaring `state` and `writes_pressure` is enough.
 #pragma once
 
 #include <array>
@@ -20,12 +22,20 @@
 
 namespace iksph {
 
+// One component of a model's state (Field::model_state), as the output names it.
+struct StateComponent {
+  std::string_view name;
+  std::string_view unit;
+};
+
 struct ModelInfo {
   std::string_view name;
   std::string_view help;
   KeySpecs keys;                  // its [[materials]] keys beyond name, model and density
-  std::span<const Field> fields;  // its state, allocated when a material uses the model
+  std::span<const Field> fields;  // fields of the catalogue it needs, when a material uses it
   bool needs_energy = false;      // its pressure depends on the internal energy
+  std::span<const StateComponent> state = {};  // its components of Field::model_state
+  bool writes_pressure = false;                // its update writes Field::pressure_shift
 };
 
 // What a model's stress update sees of the particles, after the step's corrector.
@@ -36,11 +46,19 @@ struct StressUpdate {
   const Real* density = nullptr;
   const Real* energy = nullptr;  // null without the energy equation
   const Index* role = nullptr;
+  Real* pressure_shift = nullptr;  // null unless some model writes it
+  std::array<Real*, kMaxComponents> model_state{};
   // The failure mark's fields (the failure module's), null without it.
   Real* failure_mark = nullptr;
   Index* failure_mode = nullptr;
   Index* failure_step = nullptr;
   Index step = 0;  // the step just completed
+
+  // The pressure of i by its model's law and the shift its update wrote.
+  Real pressure(Index i, const ElasticResponse& law) const {
+    const Real p = law.pressure(density[i], energy ? energy[i] : 0);
+    return pressure_shift ? p + pressure_shift[i] : p;
+  }
 
   Mat3 deviator(Index i) const {
     Real t[ND];

@@ -69,6 +69,7 @@ class ConstitutiveModel {
   Real shear_modulus() const { return elastic_.shear; }
   Real wave_speed() const { return elastic_.wave_speed; }
   bool needs_energy() const { return info_->needs_energy; }
+  std::size_t state_size() const { return info_->state.size(); }
   bool updates_stress() const { return updates_; }
 
   template <int D>

@@ -31,6 +31,8 @@ enum class Field : int {
   excavation_part,
   fixed_axes,
   prescribed_stress,
+  pressure_shift,
+  model_state,
   // rates of the last evaluation: persistent, because the next step's predictor uses them
   density_rate,
   acceleration,
@@ -54,7 +56,9 @@ enum class FieldType { real, integer };
 // Components per particle depend on the dimension D:
 //   vector: D; deviatoric: 4 in 2D (xx, yy, xy, zz: plane strain keeps tau_zz), 6 in 3D
 //   (xx, yy, zz, xy, yz, zx); matrix: D*D (row-major); symmetric: D(D+1)/2 in-plane.
-enum class FieldShape { scalar, vector, deviatoric, matrix, symmetric };
+//   model: as many as the scene's material models declare (ModelInfo::state), set when the
+//   field is enabled.
+enum class FieldShape { scalar, vector, deviatoric, matrix, symmetric, model };
 
 struct FieldInfo {
   Field field;
@@ -86,6 +90,11 @@ inline constexpr std::array<FieldInfo, kFieldCount> kFieldCatalogue{{
     // the total stress a stress-boundary particle is reset to each step (deviatoric layout)
     {Field::prescribed_stress, "prescribed_stress", "Pa", FieldType::real, FieldShape::deviatoric,
      true},
+    // what a model's stress update added to the pressure its law gives (a return map): the
+    // pressure is p(rho, e) + pressure_shift where the field exists
+    {Field::pressure_shift, "pressure_shift", "Pa", FieldType::real, FieldShape::scalar, true},
+    // the material models' own state, its components named by the models (ModelInfo::state)
+    {Field::model_state, "model_state", "-", FieldType::real, FieldShape::model, true},
     {Field::density_rate, "density_rate", "kg/m^3/s", FieldType::real, FieldShape::scalar, true},
     {Field::acceleration, "acceleration", "m/s^2", FieldType::real, FieldShape::vector, true},
     {Field::deviatoric_stress_rate, "deviatoric_stress_rate", "Pa/s", FieldType::real,
@@ -130,6 +139,8 @@ constexpr int component_count(FieldShape shape, int dim) {
       return dim * dim;
     case FieldShape::symmetric:
       return dim * (dim + 1) / 2;
+    case FieldShape::model:
+      return 0;  // set when enabled: ParticleStore::components
   }
   return 0;
 }

@@ -47,14 +47,25 @@ ParticleStore<D>::ParticleStore() {
 }
 
 template <int D>
-void ParticleStore<D>::enable(Field f) {
+void ParticleStore<D>::enable(Field f, int components) {
   const int k = static_cast<int>(f);
-  if (enabled_[k]) return;
+  const int count = info(f).shape == FieldShape::model ? components : component_count(f, D);
+  if (enabled_[k]) {
+    if (count != components_[k])
+      throw InternalError("particle field '" + std::string(info(f).name) + "' enabled with " +
+                          std::to_string(count) + " components, had " +
+                          std::to_string(components_[k]));
+    return;
+  }
+  if (count < 1 || count > kMaxComponents)
+    throw InternalError("particle field '" + std::string(info(f).name) + "' cannot have " +
+                        std::to_string(count) + " components");
   enabled_[k] = true;
+  components_[k] = count;
   if (info(f).type == FieldType::integer) {
     int_[k].assign(size_, 0);
   } else {
-    for (int c = 0; c < component_count(f, D); ++c)
+    for (int c = 0; c < count; ++c)
       real_[k][c].assign(size_, Real{0});
   }
 }
@@ -82,7 +93,7 @@ template <int D>
 std::vector<Real>& ParticleStore<D>::column(Field f, int component) {
   const int k = static_cast<int>(f);
   if (!enabled_[k] || info(f).type != FieldType::real || component < 0 ||
-      component >= component_count(f, D))
+      component >= components_[k])
     throw InternalError("particle field '" + std::string(info(f).name) + "' component " +
                         std::to_string(component) + " is not an enabled real field");
   return real_[k][component];
@@ -126,7 +137,7 @@ void ParticleStore<D>::for_each_column(bool persistent_only, ColumnOp&& op) {
     if (info(f).type == FieldType::integer) {
       op(int_[k]);
     } else {
-      for (int c = 0; c < component_count(f, D); ++c)
+      for (int c = 0; c < components_[k]; ++c)
         op(real_[k][c]);
     }
   }

@@ -25,7 +25,10 @@ class ParticleStore {
   bool empty() const { return size_ == 0; }
 
   // Allocates the field's arrays (zero-filled) at the current size; enabling twice is harmless.
-  void enable(Field f);
+  // A field of FieldShape::model takes its component count here (at most kMaxComponents).
+  void enable(Field f, int components = 0);
+  // Components per particle of an enabled field.
+  int components(Field f) const { return components_[static_cast<int>(f)]; }
   bool has(Field f) const { return enabled_[static_cast<int>(f)]; }
   std::vector<Field> enabled_fields() const;
   std::size_t bytes() const;
@@ -66,6 +69,7 @@ class ParticleStore {
   Index size_ = 0;
   Index next_id_ = 0;
   std::array<bool, kFieldCount> enabled_{};
+  std::array<int, kFieldCount> components_{};
   // real_[field][component] and int_[field]; unused ones stay empty.
   std::array<std::array<std::vector<Real>, kMaxComponents>, kFieldCount> real_;
   std::array<std::vector<Index>, kFieldCount> int_;

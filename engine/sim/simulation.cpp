@@ -80,9 +80,14 @@ void Simulation<D>::enable_fields() {
     if (effects_.has(m.effect))
       for (Field f : m.fields)
         store_.enable(f);
-  for (const ConstitutiveModel& m : models_)
+  std::size_t state = 0;
+  for (const ConstitutiveModel& m : models_) {
     for (Field f : m.info().fields)
       store_.enable(f);
+    if (m.info().writes_pressure) store_.enable(Field::pressure_shift);
+    state = std::max(state, m.state_size());
+  }
+  if (state > 0) store_.enable(Field::model_state, static_cast<int>(state));
   if (fresh_mark && store_.has(Field::failure_mark))
     for (Real& eta : store_.real(Field::failure_mark))
       eta = 1;  // every particle starts intact
@@ -135,6 +140,7 @@ StepView<D> Simulation<D>::view() const {
   s.denergy = real(Field::energy_rate);
   s.eta = real(Field::failure_mark);
   s.sound_speed = real(Field::sound_speed);
+  s.pressure_shift = real(Field::pressure_shift);
   s.gravity = parameters_.gravity;
   s.damping = parameters_.damping;
   s.coupling = effects_.has(Effect::failure) ? parameters_.coupling : Coupling::none;
@@ -147,7 +153,9 @@ StepView<D> Simulation<D>::view() const {
 template <int D>
 Real Simulation<D>::pressure(Index i) const {
   const Real e = store_.has(Field::energy) ? store_.real(Field::energy)[i] : 0;
-  return models_[store_.integer(Field::material)[i]].pressure(store_.real(Field::density)[i], e);
+  const Real p =
+      models_[store_.integer(Field::material)[i]].pressure(store_.real(Field::density)[i], e);
+  return store_.has(Field::pressure_shift) ? p + store_.real(Field::pressure_shift)[i] : p;
 }
 
 template <int D>
@@ -345,7 +353,8 @@ void Simulation<D>::predict_mid_step(Real dt) {
       t[k] = s.tau[k][i] + half * s.dtau[k][i];
     Real energy = 0;
     StepModules::mid_step(s, i, half, energy);
-    const Real p = m.pressure(r, energy);
+    const Real p =
+        s.pressure_shift ? m.pressure(r, energy) + s.pressure_shift[i] : m.pressure(r, energy);
     Mat<D> sigma = in_plane<D>(deviatoric_matrix<D>(t));
     sigma.diagonal().array() -= p;
     const Real inv_r2 = 1 / (r * r);
@@ -394,7 +403,7 @@ void Simulation<D>::accumulate_pair_terms() {
   for (Field f :
        {Field::density_rate, Field::acceleration, Field::velocity_gradient, Field::energy_rate}) {
     if (!store_.has(f)) continue;
-    for (int k = 0; k < component_count(f, D); ++k) {
+    for (int k = 0; k < store_.components(f); ++k) {
       auto c = store_.real(f, k);
       std::fill(c.begin(), c.end(), Real(0));
     }
@@ -473,6 +482,11 @@ void Simulation<D>::update_stresses() {
   s.density = store_.real(Field::density).data();
   s.energy = store_.has(Field::energy) ? store_.real(Field::energy).data() : nullptr;
   s.role = store_.integer(Field::role).data();
+  if (store_.has(Field::pressure_shift))
+    s.pressure_shift = store_.real(Field::pressure_shift).data();
+  if (store_.has(Field::model_state))
+    for (int k = 0; k < store_.components(Field::model_state); ++k)
+      s.model_state[k] = store_.real(Field::model_state, k).data();
   if (store_.has(Field::failure_mark)) {
     s.failure_mark = store_.real(Field::failure_mark).data();
     s.failure_mode = store_.integer(Field::failure_mode).data();

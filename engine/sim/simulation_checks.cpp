@@ -16,7 +16,7 @@ void Simulation<D>::check_finite() const {
   const auto ids = store_.integer(Field::id);
   for (Field f : store_.enabled_fields()) {
     if (info(f).type != FieldType::real || !info(f).persistent) continue;
-    for (int k = 0; k < component_count(f, D); ++k) {
+    for (int k = 0; k < store_.components(f); ++k) {
       const auto c = store_.real(f, k);
       if (all_finite(c)) continue;
       for (Index i = 0; i < store_.size(); ++i)
@@ -103,6 +103,10 @@ template <int D>
 void Simulation<D>::restore(Snapshot s) {
   if (s.particles.enabled_fields() != store_.enabled_fields())
     throw InputError("the saved state has other fields than this scene's simulation");
+  for (Field f : store_.enabled_fields())
+    if (s.particles.components(f) != store_.components(f))
+      throw InputError("the saved state's field '" + std::string(info(f).name) +
+                       "' has other components than this scene's simulation");
   store_ = std::move(s.particles);
   check_finite();  // a step only watches the values it writes
   time_ = s.time;

@@ -39,6 +39,7 @@ struct StepView {
   std::array<Real*, NS> gradient_moment{};
   Real* sound_speed = nullptr;
   std::array<const Real*, ND> prescribed_stress{};
+  const Real* pressure_shift = nullptr;  // a model's return map wrote it
 
   // the modules' constants
   Vec<D> gravity = Vec<D>::Zero();

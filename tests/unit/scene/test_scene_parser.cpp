@@ -268,7 +268,7 @@ TEST_CASE("a material's keys are its model's", "[scene][materials]") {
   require_refused(replaced("model = \"mark\"", "model = \"linear\""),
                   "materials[0].cohesion = 10000: is a key of model 'mark', not of 'linear'");
   require_refused(replaced("model = \"mark\"", "model = \"plastic\""),
-                  "materials[0].model = 'plastic': must be one of: linear, mie_gruneisen, mark");
+                  "materials[0].model = 'plastic': must be one of: " + model_names());
   // The failure mark needs the failure module.
   require_refused(replaced("effects = [\"gravity\", \"failure\"]", "effects = [\"gravity\"]"),
                   "material 'soil' has model 'mark', which needs the effect 'failure'");

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "engine/core/error.hpp"
+#include "engine/materials/drucker_prager.hpp"
 #include "engine/materials/failure_mark.hpp"
 #include "engine/materials/linear_elastic.hpp"
 #include "engine/materials/mie_gruneisen.hpp"
@@ -25,7 +26,7 @@ struct ModelList {
   static constexpr std::array<ModelInfo, sizeof...(Models)> infos{Models::info...};
 };
 
-using MaterialModels = ModelList<LinearElastic, MieGruneisen, FailureMark>;
+using MaterialModels = ModelList<LinearElastic, MieGruneisen, FailureMark, DruckerPrager>;
 
 // A model with a stress update after the step (model_info.hpp); the others cost no pass.
 template <class Model>

@@ -26,10 +26,12 @@ Material elastic(std::string model) {
 // One particle's worth of the arrays a stress update writes.
 struct OneParticle {
   Real tau[4] = {};  // xx, yy, xy, zz
-  Real density = 2000, eta = 1;
+  Real density = 2000, eta = 1, shift = 0, plastic = 0;
   Index role = role_of(Role::solid), mode = 0, step = -1;
   StressUpdate<2> view() {
     StressUpdate<2> s;
+    s.pressure_shift = &shift;
+    s.model_state[0] = &plastic;
     for (int k = 0; k < 4; ++k)
       s.deviatoric_stress[k] = &tau[k];
     s.density = &density;
@@ -45,11 +47,14 @@ struct OneParticle {
 }  // namespace
 
 TEST_CASE("the registry finds each model by name and names them all otherwise", "[materials]") {
-  CHECK(model_names() == "linear, mie_gruneisen, mark");
-  for (const ModelInfo& info : MaterialModels::infos)
-    CHECK(ConstitutiveModel(elastic(std::string(info.name))).info().name == info.name);
+  for (const ModelInfo& info : MaterialModels::infos) {
+    Material m = elastic(std::string(info.name));
+    m.set("cohesion", 1e4);  // the plastic models need one
+    CHECK(ConstitutiveModel(m).info().name == info.name);
+    CHECK(model_names().find(info.name) != std::string::npos);
+  }
   REQUIRE_THROWS_WITH(ConstitutiveModel(elastic("plastic")),
-                      "material 'm': unknown model 'plastic'; valid: linear, mie_gruneisen, mark");
+                      "material 'm': unknown model 'plastic'; valid: " + model_names());
 }
 
 TEST_CASE("linear: p = K mu with K = E / (3 (1 - 2 nu)), the P-wave speed", "[materials]") {
@@ -141,11 +146,125 @@ TEST_CASE("a pass per model type that updates stress, over the materials that us
   for_each_stress_update(std::span<const ConstitutiveModel>(models), [&](const auto& by_material) {
     ++passes;
     CHECK(by_material[0] == nullptr);
-    CHECK(by_material[1] == models[1].as<FailureMark>());
+    CHECK(static_cast<const void*>(by_material[1]) == models[1].as<FailureMark>());
   });
   CHECK(passes == 1);
   const std::vector<ConstitutiveModel> elastic_only{ConstitutiveModel(elastic("linear"))};
   for_each_stress_update(std::span<const ConstitutiveModel>(elastic_only),
                          [&](const auto&) { ++passes; });
   CHECK(passes == 1);
+}
+
+namespace {
+
+Material drucker_prager(Real cohesion, Real phi) {
+  Material m = elastic("drucker_prager");
+  m.set("cohesion", cohesion).set("friction_angle", phi);
+  return m;
+}
+
+// f = alpha I1 + sqrt(J2) - k_c of the particle's stress (tension positive).
+Real yield(const DruckerPrager& dp, const ConstitutiveModel& m, OneParticle& p) {
+  const StressUpdate<2> s = p.view();
+  const Real i1 = -3 * s.pressure(0, m.elastic());
+  const Real j2 =
+      0.5 * (p.tau[0] * p.tau[0] + p.tau[1] * p.tau[1] + p.tau[3] * p.tau[3]) + p.tau[2] * p.tau[2];
+  return dp.alpha() * i1 + std::sqrt(j2) - dp.k_c();
+}
+
+}  // namespace
+
+TEST_CASE("drucker_prager: Bui et al.'s plane-strain constants", "[materials][plasticity]") {
+  const ConstitutiveModel m(drucker_prager(10e3, 30));
+  const auto* dp = m.as<DruckerPrager>();
+  REQUIRE(dp);
+  const Real t = std::tan(M_PI / 6), fit = std::sqrt(9 + 12 * t * t);
+  CHECK(dp->alpha() == Approx(t / fit).epsilon(1e-15));
+  CHECK(dp->k_c() == Approx(3 * 10e3 / fit).epsilon(1e-15));
+  CHECK(m.info().writes_pressure);
+  CHECK(m.state_size() == 1);
+}
+
+TEST_CASE("drucker_prager: the return lands on the surface, once, and leaves elastic states",
+          "[materials][plasticity]") {
+  for (const Real phi : {0.0, 20.0, 40.0}) {
+    const ConstitutiveModel m(drucker_prager(10e3, phi));
+    const DruckerPrager& dp = *m.as<DruckerPrager>();
+    const Real bulk = m.bulk_modulus();
+    int outside = 0, apex = 0;
+    // A grid of trial states: mean stress from 200 kPa compression to 100 kPa tension,
+    // deviators of every direction and up to 200 kPa.
+    for (const Real p : {200e3, 50e3, 5e3, -5e3, -100e3})
+      for (const Real dev : {0.0, 2e3, 30e3, 200e3})
+        for (const Real angle : {0.0, 0.7, 2.1}) {
+          INFO("phi " << phi << ", p " << p << ", dev " << dev << ", angle " << angle);
+          OneParticle q;
+          q.density = 2000 * (1 + p / bulk);
+          q.tau[0] = dev * std::cos(angle), q.tau[1] = -0.5 * q.tau[0];
+          q.tau[3] = -q.tau[0] - q.tau[1];
+          q.tau[2] = dev * std::sin(angle);
+          const Real before = yield(dp, m, q);
+          const OneParticle trial = q;
+          dp.update(q.view(), 0);
+          const Real after = yield(dp, m, q);
+          // On or inside the surface, to round-off of the stresses (1e-10 of 200 kPa).
+          CHECK(after <= 1e-10 * 200e3);
+          if (before <= 0) {
+            // Elastic: nothing changes, to the bit.
+            CHECK(std::equal(q.tau, q.tau + 4, trial.tau));
+            CHECK(q.shift == 0);
+            CHECK(q.plastic == 0);
+            continue;
+          }
+          ++outside;
+          CHECK(std::abs(after) <= 1e-10 * 200e3);
+          CHECK((q.plastic > 0) == (dev > 0));  // the apex's volumetric return is not shear
+          const bool beyond_apex = dp.k_c() + 3 * dp.alpha() * p < 0;
+          apex += beyond_apex;
+          if (beyond_apex) {
+            // Tension cracking: the mean stress at the apex, no deviator left.
+            CHECK(-3 * q.view().pressure(0, m.elastic()) == Approx(dp.k_c() / dp.alpha()));
+            CHECK(q.tau[0] == 0);
+          } else {
+            CHECK(q.shift == 0);  // the scaling keeps the mean stress
+          }
+          // Idempotent: a second return changes nothing.
+          const OneParticle once = q;
+          dp.update(q.view(), 0);
+          CHECK(std::equal(q.tau, q.tau + 4, once.tau));
+          CHECK(q.shift == once.shift);
+          CHECK(q.plastic == once.plastic);
+        }
+    CHECK(outside > 10);  // the grid reaches beyond the surface
+    if (phi > 0) CHECK(apex >= 3);
+  }
+}
+
+TEST_CASE("drucker_prager: a plane-strain biaxial test reaches the closed-form limit",
+          "[materials][plasticity]") {
+  // Isochoric plane-strain shearing (d eps_xx = -d eps_yy = e, d eps_zz = 0) at a confining
+  // pressure of 100 kPa, in small elastic increments each followed by the return. With no
+  // dilatancy the mean stress stays, s_zz decays to 0 under the scaling, and the limit is
+  // (s1 - s3)/2 = k_c - 3 alpha (s1 + s3)/2 with (s1 + s3)/2 = -p.
+  for (const Real phi : {0.0, 30.0}) {
+    const ConstitutiveModel m(drucker_prager(10e3, phi));
+    const DruckerPrager& dp = *m.as<DruckerPrager>();
+    const Real p = 100e3, shear = m.shear_modulus();
+    OneParticle q;
+    q.density = 2000 * (1 + p / m.bulk_modulus());
+    for (int step = 0; step < 4000; ++step) {
+      const Real e = 2e-5;  // 2 G e = 0.5 kPa of deviator a step
+      q.tau[0] += 2 * shear * e;
+      q.tau[1] -= 2 * shear * e;
+      dp.update(q.view(), 0);
+    }
+    const Real radius = 0.5 * (q.tau[0] - q.tau[1]);  // (s1 - s3)/2 in the plane
+    const Real limit = dp.k_c() + 3 * dp.alpha() * p;
+    INFO("phi " << phi);
+    // 4000 increments drive s_zz to 0 (each return scales it by < 1); the tolerance is the
+    // last increment's 0.5 kPa against a limit of 10-60 kPa, far below it in practice.
+    CHECK(radius == Approx(limit).epsilon(1e-6));
+    CHECK(std::abs(q.tau[3]) < 1e-6 * limit);
+    if (phi == 0) CHECK(radius == Approx(10e3).epsilon(1e-12));  // Tresca: (s1 - s3)/2 = c
+  }
 }

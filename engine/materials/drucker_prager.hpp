@@ -1,0 +1,106 @@
+// Model `drucker_prager`: elastic-perfectly-plastic Drucker-Prager in the plane-strain fit of
+// Bui, Fukagawa, Sako & Ohno 2008 (IJNAMG 32:1537), tension positive, I1 = tr(sigma):
+//   f = alpha I1 + sqrt(J2) - k_c,  alpha = tan(phi) / sqrt(9 + 12 tan^2 phi),
+//                                   k_c = 3 c / sqrt(9 + 12 tan^2 phi).
+// After each step's elastic update (the Jaumann rate with G; the pressure by the linear law
+// plus the pressure shift this model writes) the stress returns to the surface as Bui et al.
+// return it:
+//   1. tension cracking: beyond the cone's apex (k_c - alpha I1 < 0) the mean stress moves
+//      to the apex, I1 = k_c / alpha;
+//   2. stress scaling: where sqrt(J2) > k_c - alpha I1 the deviator is scaled by
+//      r = (k_c - alpha I1) / sqrt(J2).
+// The flow is deviatoric at fixed mean stress (no dilatancy, psi = 0): the scaling is then the
+// return map of the potential g = sqrt(J2), not an approximation of it. With psi = 0 a
+// plane-strain limit state has s_zz = 0, where (s1 - s3)/2 = k_c - 3 alpha (s1 + s3)/2: for
+// phi = 30 degrees 0.832 c - 0.480 (s1 + s3)/2, against Mohr-Coulomb's 0.866 c - 0.5 (s1 + s3)/2.
+// The accumulated plastic shear strain gamma_p grows by (sqrt(J2_trial) - sqrt(J2)) / G.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+#include "engine/materials/linear_elastic.hpp"
+#include "engine/particles/role.hpp"
+
+namespace iksph {
+
+inline constexpr KeySpec kDruckerPragerKeys[] = {
+    kElasticKeys[0],
+    kElasticKeys[1],
+    {.table = "materials",
+     .name = "cohesion",
+     .kind = KeyKind::number,
+     .unit = "Pa",
+     .help = "c",
+     .lower = at_least(0)},
+    {.table = "materials",
+     .name = "friction_angle",
+     .kind = KeyKind::number,
+     .fallback = "0.0",
+     .unit = "degree",
+     .help = "phi",
+     .lower = at_least(0),
+     .upper = below(90)},
+};
+
+inline constexpr StateComponent kDruckerPragerState[] = {{"plastic_shear_strain", "-"}};
+
+class DruckerPrager {
+ public:
+  static constexpr ModelInfo info{
+      .name = "drucker_prager",
+      .help =
+          "elastic-perfectly-plastic Drucker-Prager (Bui et al. 2008's plane-strain fit), "
+          "tension cracking at the apex, the stress-scaling return, no dilatancy; writes "
+          "`plastic_shear_strain`",
+      .keys = kDruckerPragerKeys,
+      .fields = {},
+      .state = kDruckerPragerState,
+      .writes_pressure = true,
+  };
+
+  explicit DruckerPrager(const Material& m) : elastic_(linear_elastic_response(m)) {
+    const Real t = std::tan(m.parameter("friction_angle", 0) * std::numbers::pi / 180);
+    const Real fit = std::sqrt(9 + 12 * t * t);
+    alpha_ = t / fit;
+    k_c_ = 3 * m.parameter("cohesion") / fit;
+  }
+  ElasticResponse elastic() const { return elastic_; }
+  Real alpha() const { return alpha_; }
+  Real k_c() const { return k_c_; }
+
+  template <int D>
+  void update(const StressUpdate<D>& s, Index i) const {
+    if (s.role[i] != role_of(Role::solid) && s.role[i] != role_of(Role::wall)) return;
+    Real p = s.pressure(i, elastic_);
+    Real capacity = k_c_ + alpha_ * 3 * p;  // k_c - alpha I1, I1 = -3 p
+    if (capacity < 0) {                     // beyond the apex: the mean stress to the apex
+      const Real apex = -k_c_ / (3 * alpha_);
+      s.pressure_shift[i] += apex - p;
+      p = apex;
+      capacity = 0;
+    }
+    Real tau[StressUpdate<D>::ND];
+    Real j2 = 0;
+    for (int k = 0; k < StressUpdate<D>::ND; ++k) {
+      tau[k] = s.deviatoric_stress[k][i];
+      // Diagonal terms count once, shear terms twice in s:s (layouts of tensor.hpp).
+      const bool diagonal = D == 2 ? (k == 0 || k == 1 || k == 3) : k < 3;
+      j2 += (diagonal ? Real(0.5) : Real(1)) * tau[k] * tau[k];
+    }
+    const Real radius = std::sqrt(j2);
+    // A returned state recomputes to within a few ulp of the surface; it must not be scaled
+    // again by 1 - 1e-16 (the return is idempotent).
+    if (radius <= capacity + Real(1e-12) * radius) return;
+    const Real scale = capacity / radius;
+    for (int k = 0; k < StressUpdate<D>::ND; ++k)
+      s.deviatoric_stress[k][i] = scale * tau[k];
+    s.model_state[0][i] += (radius - capacity) / elastic_.shear;
+  }
+
+ private:
+  ElasticResponse elastic_;
+  Real alpha_ = 0, k_c_ = 0;
+};
+
+}  // namespace iksph

@@ -30,7 +30,7 @@ add_executable(iksph_unit_tests
 target_include_directories(iksph_unit_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(iksph_unit_tests PRIVATE IKSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(iksph_unit_tests PRIVATE iksph_engine iksph_test_main Catch2::Catch2)
-catch_discover_tests(iksph_unit_tests PROPERTIES LABELS unit)
+catch_discover_tests(iksph_unit_tests EXTRA_ARGS --warn NoTests PROPERTIES LABELS unit)
 
 # Verification against analytical solutions; seconds each: `ctest -L verification`.
 add_executable(iksph_verification_tests
@@ -41,7 +41,7 @@ add_executable(iksph_verification_tests
 )
 target_include_directories(iksph_verification_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(iksph_verification_tests PRIVATE iksph_engine iksph_test_main Catch2::Catch2)
-catch_discover_tests(iksph_verification_tests PROPERTIES LABELS verification)
+catch_discover_tests(iksph_verification_tests EXTRA_ARGS --warn NoTests PROPERTIES LABELS verification)
 
 # The real program on real scenes, reduced: `ctest -L cases`.
 add_test(NAME cli_run_check_and_refusals

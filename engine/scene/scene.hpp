@@ -12,6 +12,7 @@
 
 #include "engine/materials/model_registry.hpp"
 #include "engine/modules/registry.hpp"
+#include "engine/scene/module_values.hpp"
 #include "engine/sim/parameters.hpp"
 
 namespace iksph {
@@ -110,6 +111,7 @@ struct Scene {
   int artificial_stress_exponent = 4;
   double damping = 0;  // 1/s
   Coupling coupling = Coupling::paper;
+  ModuleValues module_values;  // every numeric key of the [physics] tables
   TimeStepParameters time_step;
   FaultChecks checks;
   SceneOutput output;

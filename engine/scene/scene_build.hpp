@@ -144,6 +144,7 @@ PhysicsParameters<D> build_parameters(const Scene& scene) {
   p.artificial_stress_exponent = scene.artificial_stress_exponent;
   p.damping = scene.damping;
   p.coupling = scene.coupling;
+  p.modules = scene.module_values;
   p.time_step = scene.time_step;
   p.checks = scene.checks;
   return p;

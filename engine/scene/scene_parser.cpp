@@ -270,22 +270,36 @@ std::vector<std::vector<double>> read_crack(const TomlReader& c, const Scene& sc
   return crack;
 }
 
+// Every numeric key the modules declare in a [physics] table, into scene.module_values; the
+// nested tables (physics.viscosity, ...) the same way.
+void read_module_numbers(const TomlReader& r, const std::string& table, Scene& scene) {
+  const KeySpecs keys = keys_of(table);
+  for (const KeySpec& k : keys) {
+    if (k.kind == KeyKind::number) {
+      scene.module_values.set(k, static_cast<Real>(r.number(k)));
+    } else if (k.kind == KeyKind::integer) {
+      scene.module_values.set(k, static_cast<Real>(r.integer(k)));
+    } else if (k.kind == KeyKind::table) {
+      const TomlReader nested = r.table(k);
+      read_module_numbers(nested, table + "." + std::string(k.name), scene);
+      nested.reject_unknown_keys({keys_of(table + "." + std::string(k.name))});
+    }
+  }
+}
+
 void read_physics(const TomlReader& r, Scene& scene) {
   const KeySpecs keys = keys_of("physics");
   scene.gravity = r.vector(key(keys, "gravity"), scene.dimension);
-  const KeySpecs viscosity_keys = keys_of("physics.viscosity");
-  const TomlReader visc = r.table(key(keys, "viscosity"));
-  scene.viscosity_alpha = visc.number(key(viscosity_keys, "alpha"));
-  scene.viscosity_beta = visc.number(key(viscosity_keys, "beta"));
-  visc.reject_unknown_keys({viscosity_keys});
-  const KeySpecs stress_keys = keys_of("physics.artificial_stress");
-  const TomlReader art = r.table(key(keys, "artificial_stress"));
-  scene.artificial_stress_epsilon = art.number(key(stress_keys, "epsilon"));
-  scene.artificial_stress_exponent = static_cast<int>(art.integer(key(stress_keys, "exponent")));
-  art.reject_unknown_keys({stress_keys});
-  scene.damping = r.number(key(keys, "damping"));
   scene.coupling =
       r.string(key(keys, "coupling")) == "pairwise" ? Coupling::pairwise : Coupling::paper;
+  read_module_numbers(r, "physics", scene);
+  const ModuleValues& v = scene.module_values;
+  scene.viscosity_alpha = v.get(key(keys_of("physics.viscosity"), "alpha"));
+  scene.viscosity_beta = v.get(key(keys_of("physics.viscosity"), "beta"));
+  scene.artificial_stress_epsilon = v.get(key(keys_of("physics.artificial_stress"), "epsilon"));
+  scene.artificial_stress_exponent =
+      static_cast<int>(v.get(key(keys_of("physics.artificial_stress"), "exponent")));
+  scene.damping = v.get(key(keys, "damping"));
   r.reject_unknown_keys({keys});
 }
 

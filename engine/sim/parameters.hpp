@@ -4,6 +4,7 @@
 #include "engine/core/types.hpp"
 #include "engine/failure/failure.hpp"
 #include "engine/particles/role.hpp"
+#include "engine/scene/module_values.hpp"
 
 namespace iksph {
 
@@ -37,6 +38,9 @@ struct PhysicsParameters {
   int artificial_stress_exponent = 4;
   Real damping = 0;  // zeta in dv/dt -= zeta v, 1/s
   Coupling coupling = Coupling::paper;
+  // The modules' coefficients by their declarations; a coefficient a module added after these
+  // named ones reads from here (module_values.hpp), its default unless the scene sets it.
+  ModuleValues modules;
   TimeStepParameters time_step;
   FaultChecks checks;
 

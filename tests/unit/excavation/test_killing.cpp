@@ -52,7 +52,7 @@ TEST_CASE("a rectangle on the lines between rows takes exactly the particles ins
   CHECK(taken_cells(store, 0) == expected);
 }
 
-TEST_CASE("edges through particle centres take those particles; corners too", "[excavation]") {
+TEST_CASE("edges through particle centres take those particles, corners too", "[excavation]") {
   ParticleStore<2> store = unit_lattice();
   // A right triangle with corners on particle centres (0.5, 0.5), (4.5, 0.5), (0.5, 4.5): the
   // particles on its three edges and corners are covered by search points at distance 0.
@@ -64,7 +64,7 @@ TEST_CASE("edges through particle centres take those particles; corners too", "[
   CHECK(taken_cells(store, 0) == expected);
 }
 
-TEST_CASE("the first region that reaches a particle takes it; others are left", "[excavation]") {
+TEST_CASE("the first region that reaches a particle takes it, others are left", "[excavation]") {
   ParticleStore<2> store = unit_lattice();
   fill_box(store, Box<2>{Vec<2>(10, 0), Vec<2>(11, 10)}, 1.0, FillSpec<2>{0, Role::wall, 1});
   const auto taken = assign_excavation_parts<2>(

@@ -282,7 +282,7 @@ TEST_CASE("a material's keys are its model's", "[scene][materials]") {
   CHECK(ConstitutiveModel(s.materials[0]).needs_energy());
 }
 
-TEST_CASE("the parsed scene is what the file says; the walls apply when it is built",
+TEST_CASE("the parsed scene is what the file says, the walls apply when it is built",
           "[scene][walls]") {
   const std::string walls = kValid + R"(
 [[materials]]
@@ -299,7 +299,7 @@ stiffness_ratio = 5.0
   const Scene s = parse_scene_text(walls, "x.toml");
   CHECK(s.materials[1].youngs_modulus == 1e9);  // as written
   CHECK(built_materials(s)[1].youngs_modulus == 5 * 2e7);
-  CHECK(s.resolved.find("youngs_modulus = 1000000000.0") != std::string::npos);
+  CHECK(s.resolved.find("youngs_modulus = 1e+09") != std::string::npos);
   // The resolved scene gives the same built materials again.
   const Scene again = parse_scene_text(resolved_scene_toml(s), "resolved.toml");
   CHECK(built_materials(again)[1].youngs_modulus == 5 * 2e7);
@@ -325,4 +325,21 @@ TEST_CASE("the key reference in cases/README.md is the declarations'", "[scene][
   stale.clear();
   (void)with_key_reference(edited, stale, missing);
   CHECK(stale == std::vector<std::string>{"scene"});
+}
+
+TEST_CASE("the modules' numbers reach the parameters by their declarations", "[scene][modules]") {
+  const KeySpec& alpha = kViscosityKeys[1];
+  const KeySpec& beta = kViscosityKeys[2];
+  REQUIRE(alpha.name == "alpha");
+  const Scene s = parse_scene_text(kValid, "x.toml", {"physics.viscosity.alpha=2.5"});
+  CHECK(s.module_values.get(alpha) == 2.5);
+  CHECK(s.module_values.get(beta) == 1.0);  // the declared default
+  const PhysicsParameters<2> p = build_parameters<2>(s);
+  CHECK(p.modules.get(alpha) == 2.5);
+  CHECK(p.viscosity_alpha == 2.5);
+  // A key nobody set reads as its default, from the declaration alone.
+  CHECK(ModuleValues().get(kArtificialStressKeys[2]) == 4);
+  require_refused(
+      replaced("gravity = [0.0, -9.81]", "gravity = [0.0, -9.81]\nviscosity = { alpha = -1.0 }"),
+      "physics.viscosity.alpha = -1: must be >= 0");
 }

@@ -96,7 +96,10 @@ inline std::string range_text(const KeySpec& k) {
   } else if (k.upper.set()) {
     text = std::string(k.upper.inclusive ? "<= " : "< ") + number_text(k.upper.value);
   }
-  if (!k.range_note.empty()) text += (text.empty() ? "" : " ") + std::string(k.range_note);
+  if (!k.range_note.empty()) {
+    if (!text.empty()) text += ' ';
+    text += k.range_note;
+  }
   return text;
 }
 

@@ -43,17 +43,23 @@ std::vector<SceneBody> surrounding_bodies(const SceneBody& body, double dx) {
 
 }  // namespace detail
 
+// A body as it fills: itself, then the layers of its `surround`.
+inline std::vector<SceneBody> with_surround(const SceneBody& body, int dimension, double spacing) {
+  std::vector<SceneBody> out{body};
+  out.back().surround.reset();
+  if (!body.surround) return out;
+  for (auto& layer : dimension == 2 ? detail::surrounding_bodies<2>(body, spacing)
+                                    : detail::surrounding_bodies<3>(body, spacing))
+    out.push_back(std::move(layer));
+  return out;
+}
+
 // The bodies as they fill: each body, then the layers of its `surround`.
 inline std::vector<SceneBody> expanded_bodies(const Scene& scene) {
   std::vector<SceneBody> out;
-  for (const auto& body : scene.bodies) {
-    out.push_back(body);
-    out.back().surround.reset();
-    if (!body.surround) continue;
-    for (auto& layer : scene.dimension == 2 ? detail::surrounding_bodies<2>(body, scene.spacing)
-                                            : detail::surrounding_bodies<3>(body, scene.spacing))
-      out.push_back(std::move(layer));
-  }
+  for (const auto& body : scene.bodies)
+    for (auto& b : with_surround(body, scene.dimension, scene.spacing))
+      out.push_back(std::move(b));
   return out;
 }
 

@@ -412,9 +412,7 @@ void read_bodies(const TomlReader& root, Scene& scene) {
   std::vector<std::size_t> table_of;
   for (std::size_t k = 0; k < scene.bodies.size(); ++k) {
     if (!clean[k]) continue;
-    Scene one = scene;
-    one.bodies = {scene.bodies[k]};
-    for (auto& b : expanded_bodies(one)) {
+    for (auto& b : with_surround(scene.bodies[k], scene.dimension, scene.spacing)) {
       if (b.name != scene.bodies[k].name && !inside(b.box, scene.domain))
         tables[k].fail("surround",
                        "the layers ('" + b.name + "') reach outside the scene's domain");

@@ -49,6 +49,7 @@ class FailureMark {
           "Mohr-Coulomb; needs the effect `failure`",
       .keys = kFailureMarkKeys,
       .fields = {},
+      .needs_effect = Effect::failure,
   };
   explicit FailureMark(const Material& m)
       : elastic_(linear_elastic_response(m)), strength_(strength_of(m)) {}

@@ -12,11 +12,13 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <span>
 #include <string_view>
 
 #include "engine/core/tensor.hpp"
 #include "engine/materials/elastic_response.hpp"
+#include "engine/modules/module_info.hpp"
 #include "engine/particles/field.hpp"
 #include "engine/scene/key_spec.hpp"
 
@@ -34,9 +36,15 @@ struct ModelInfo {
   KeySpecs keys;                  // its [[materials]] keys beyond name, model and density
   std::span<const Field> fields;  // fields of the catalogue it needs, when a material uses it
   bool needs_energy = false;      // its pressure depends on the internal energy
-  std::span<const StateComponent> state = {};  // its components of Field::model_state
-  bool writes_pressure = false;                // its update writes Field::pressure_shift
+  std::optional<Effect> needs_effect = std::nullopt;  // a module the scene must name
+  std::span<const StateComponent> state = {};         // its components of Field::model_state
+  bool writes_pressure = false;                       // its update writes Field::pressure_shift
 };
+
+// The pressure p(rho, e) of a model's law plus the shift its update wrote, where one exists.
+inline Real shifted_pressure(Real law_pressure, const Real* shift, Index i) {
+  return shift ? law_pressure + shift[i] : law_pressure;
+}
 
 // What a model's stress update sees of the particles, after the step's corrector.
 template <int D>
@@ -56,8 +64,7 @@ struct StressUpdate {
 
   // The pressure of i by its model's law and the shift its update wrote.
   Real pressure(Index i, const ElasticResponse& law) const {
-    const Real p = law.pressure(density[i], energy ? energy[i] : 0);
-    return pressure_shift ? p + pressure_shift[i] : p;
+    return shifted_pressure(law.pressure(density[i], energy ? energy[i] : 0), pressure_shift, i);
   }
 
   Mat3 deviator(Index i) const {

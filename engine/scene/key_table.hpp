@@ -43,11 +43,15 @@ inline KeySpecs keys_of(std::string_view table) {
   return it->second;
 }
 
-// Whether the group declares a key of that name.
-inline bool declares(KeySpecs group, std::string_view name) {
+// The group's declaration of a key of that name, or null.
+inline const KeySpec* find_key(KeySpecs group, std::string_view name) {
   for (const KeySpec& k : group)
-    if (k.name == name) return true;
-  return false;
+    if (k.name == name) return &k;
+  return nullptr;
+}
+
+inline bool declares(KeySpecs group, std::string_view name) {
+  return find_key(group, name) != nullptr;
 }
 
 inline std::string key_names(KeySpecs group) {

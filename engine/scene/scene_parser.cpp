@@ -27,8 +27,7 @@ namespace {
 
 // The key of a table by name; the declarations are the only place a key's details live.
 const KeySpec& key(KeySpecs group, std::string_view name) {
-  for (const auto& k : group)
-    if (k.name == name) return k;
+  if (const KeySpec* k = find_key(group, name)) return *k;
   throw InternalError("no declaration of key '" + std::string(name) + "'");
 }
 
@@ -137,9 +136,8 @@ std::optional<CantileverMode> read_cantilever_mode(const TomlReader& r) {
 }
 
 Role role_from(const std::string& name) {
-  if (name == "wall") return Role::wall;
-  if (name == "fixed") return Role::fixed;
-  if (name == "stress_boundary") return Role::stress_boundary;
+  for (Role r : {Role::wall, Role::fixed, Role::stress_boundary})
+    if (name == role_name(r)) return r;
   return Role::solid;
 }
 
@@ -467,11 +465,13 @@ void check_effects(const Scene& scene, const TomlReader& meta) {
     meta.fail("effects", "stress_boundary bodies need the effect 'stress_boundary'");
   if (!scene.cracks.empty() && !scene.effects.has(Effect::cracks))
     meta.fail("effects", "cracks need the effect 'cracks'");
-  for (const auto& m : scene.materials)
-    if (m.model == "mark" && !scene.effects.has(Effect::failure))
-      meta.fail("effects", "material '" + m.name +
-                               "' has model 'mark', which needs the effect "
-                               "'failure'");
+  for (const auto& m : scene.materials) {
+    const ModelInfo* model = find_model(m.model);
+    if (model && model->needs_effect && !scene.effects.has(*model->needs_effect))
+      meta.fail("effects", "material '" + m.name + "' has model '" + m.model +
+                               "', which needs the effect '" +
+                               std::string(name_of(*model->needs_effect)) + "'");
+  }
 }
 
 Scene read_scene(const toml::table& doc, const std::string& source) {

@@ -16,8 +16,6 @@
 
 namespace iksph {
 
-namespace {}  // namespace
-
 // The positions the cell sort and the pair loop use.
 template <int D>
 PositionView<D> Simulation<D>::mid_step_positions() const {
@@ -47,10 +45,9 @@ Simulation<D>::Simulation(ParticleStore<D> particles, std::vector<Material> mate
   for (const auto& m : materials_) {
     models_.emplace_back(m);
     if (models_.back().needs_energy()) effects_.on(Effect::energy);
-    if (models_.back().info().name == FailureMark::info.name && !effects_.has(Effect::failure))
-      throw InputError("material '" + m.name +
-                       "' has model 'mark', which needs the effect "
-                       "'failure'");
+    if (const auto needed = models_.back().info().needs_effect; needed && !effects_.has(*needed))
+      throw InputError("material '" + m.name + "' has model '" + m.model +
+                       "', which needs the effect '" + std::string(name_of(*needed)) + "'");
     stress_updates_ = stress_updates_ || models_.back().updates_stress();
   }
   if (!(parameters_.dx > 0)) throw InputError("the particle spacing dx must be positive");
@@ -102,12 +99,10 @@ void Simulation<D>::enable_fields() {
 // members use it to read only.
 template <int D>
 StepView<D> Simulation<D>::view() const {
-  auto& store_ = const_cast<ParticleStore<D>&>(this->store_);
+  auto& store = const_cast<ParticleStore<D>&>(store_);
   StepView<D> s;
   constexpr int ND = StepView<D>::ND, NS = StepView<D>::NS;
-  auto real = [&](Field f, int k = 0) {
-    return store_.has(f) ? store_.real(f, k).data() : nullptr;
-  };
+  auto real = [&](Field f, int k = 0) { return store.has(f) ? store.real(f, k).data() : nullptr; };
   for (int d = 0; d < D; ++d) {
     s.x[d] = real(Field::position, d);
     s.v[d] = real(Field::velocity, d);
@@ -120,9 +115,9 @@ StepView<D> Simulation<D>::view() const {
   s.rhoh = real(Field::half_density);
   s.mass = real(Field::mass);
   s.volume = const_cast<Real*>(volume_.data());
-  s.material = store_.integer(Field::material).data();
-  s.role = store_.integer(Field::role).data();
-  if (store_.has(Field::fixed_axes)) s.fixed_axes = store_.integer(Field::fixed_axes).data();
+  s.material = store.integer(Field::material).data();
+  s.role = store.integer(Field::role).data();
+  if (store.has(Field::fixed_axes)) s.fixed_axes = store.integer(Field::fixed_axes).data();
   for (int k = 0; k < ND; ++k) {
     s.tau[k] = real(Field::deviatoric_stress, k);
     s.dtau[k] = real(Field::deviatoric_stress_rate, k);
@@ -155,7 +150,9 @@ Real Simulation<D>::pressure(Index i) const {
   const Real e = store_.has(Field::energy) ? store_.real(Field::energy)[i] : 0;
   const Real p =
       models_[store_.integer(Field::material)[i]].pressure(store_.real(Field::density)[i], e);
-  return store_.has(Field::pressure_shift) ? p + store_.real(Field::pressure_shift)[i] : p;
+  const Real* shift =
+      store_.has(Field::pressure_shift) ? store_.real(Field::pressure_shift).data() : nullptr;
+  return shifted_pressure(p, shift, i);
 }
 
 template <int D>
@@ -353,8 +350,7 @@ void Simulation<D>::predict_mid_step(Real dt) {
       t[k] = s.tau[k][i] + half * s.dtau[k][i];
     Real energy = 0;
     StepModules::mid_step(s, i, half, energy);
-    const Real p =
-        s.pressure_shift ? m.pressure(r, energy) + s.pressure_shift[i] : m.pressure(r, energy);
+    const Real p = shifted_pressure(m.pressure(r, energy), s.pressure_shift, i);
     Mat<D> sigma = in_plane<D>(deviatoric_matrix<D>(t));
     sigma.diagonal().array() -= p;
     const Real inv_r2 = 1 / (r * r);

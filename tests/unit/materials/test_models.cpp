@@ -243,15 +243,17 @@ TEST_CASE("drucker_prager: the return lands on the surface, once, and leaves ela
 TEST_CASE("drucker_prager: a plane-strain biaxial test reaches the closed-form limit",
           "[materials][plasticity]") {
   // Isochoric plane-strain shearing (d eps_xx = -d eps_yy = e, d eps_zz = 0) at a confining
-  // pressure of 100 kPa, in small elastic increments each followed by the return. With no
-  // dilatancy the mean stress stays, s_zz decays to 0 under the scaling, and the limit is
-  // (s1 - s3)/2 = k_c - 3 alpha (s1 + s3)/2 with (s1 + s3)/2 = -p.
+  // pressure of 100 kPa, from a deviator with s_zz = 20 kPa (as an at-rest state has), in
+  // small elastic increments each followed by the return. With no dilatancy the mean stress
+  // stays, each plastic return scales s_zz by r < 1 (about 0.991 a step at phi = 30) so that
+  // it vanishes, and the limit is (s1 - s3)/2 = k_c - 3 alpha (s1 + s3)/2, (s1 + s3)/2 = -p.
   for (const Real phi : {0.0, 30.0}) {
     const ConstitutiveModel m(drucker_prager(10e3, phi));
     const DruckerPrager& dp = *m.as<DruckerPrager>();
     const Real p = 100e3, shear = m.shear_modulus();
     OneParticle q;
     q.density = 2000 * (1 + p / m.bulk_modulus());
+    q.tau[0] = q.tau[1] = -10e3, q.tau[3] = 20e3;
     for (int step = 0; step < 4000; ++step) {
       const Real e = 2e-5;  // 2 G e = 0.5 kPa of deviator a step
       q.tau[0] += 2 * shear * e;
@@ -261,10 +263,10 @@ TEST_CASE("drucker_prager: a plane-strain biaxial test reaches the closed-form l
     const Real radius = 0.5 * (q.tau[0] - q.tau[1]);  // (s1 - s3)/2 in the plane
     const Real limit = dp.k_c() + 3 * dp.alpha() * p;
     INFO("phi " << phi);
-    // 4000 increments drive s_zz to 0 (each return scales it by < 1); the tolerance is the
-    // last increment's 0.5 kPa against a limit of 10-60 kPa, far below it in practice.
-    CHECK(radius == Approx(limit).epsilon(1e-6));
-    CHECK(std::abs(q.tau[3]) < 1e-6 * limit);
-    if (phi == 0) CHECK(radius == Approx(10e3).epsilon(1e-12));  // Tresca: (s1 - s3)/2 = c
+    // After some 3900 plastic returns s_zz is below 1e-14 of its start, and the return puts
+    // sqrt(J2) on the surface to round-off: 1e-10 leaves room for the round-off only.
+    CHECK(radius == Approx(limit).epsilon(1e-10));
+    CHECK(std::abs(q.tau[3]) < 1e-10 * limit);
+    if (phi == 0) CHECK(radius == Approx(10e3).epsilon(1e-10));  // Tresca: (s1 - s3)/2 = c
   }
 }

@@ -36,7 +36,7 @@ Simulation<2> pit_lattice(EffectSet effects, bool gruneisen) {
   PhysicsParameters<2> p;
   p.dx = dx;
   p.gravity = Vec<2>(0, -9.81);
-  p.damping = 1;
+  p.modules.set(kDampingRate, 1);
   return Simulation<2>(std::move(store), {soil(gruneisen)}, effects, p);
 }
 

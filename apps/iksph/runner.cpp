@@ -218,7 +218,7 @@ class Run {
     try {
       for (; cursor_.stage < scene_.stages.size(); ++cursor_.stage, cursor_.started = false) {
         const SceneStage& stage = scene_.stages[cursor_.stage];
-        sim_.parameters().damping = stage.damping ? scene_.damping : 0;
+        sim_.parameters().damped = stage.damping;
         if (!cursor_.started) begin_stage(scene_, sim_, cursor_, progress_, options_.quiet);
         const bool stopped = !run_stage(stage);
         results_->frame(sim_, stage.name);

@@ -8,14 +8,16 @@
 
 namespace iksph {
 
-// time_step: the global step from the CFL and force criteria; checks: the fault checks
-// (finite values, motion, overlap).
+// failure: the failure mark's update (and the coupling's eta); plasticity: the plastic models'
+// return maps; time_step: the global step from the CFL and force criteria; checks: the fault
+// checks (finite values, motion, overlap).
 enum class Phase : int {
   sort,
   cells,
   pairs,
   update,
   failure,
+  plasticity,
   boundaries,
   time_step,
   checks,
@@ -24,7 +26,8 @@ enum class Phase : int {
 };
 inline constexpr int kPhaseCount = static_cast<int>(Phase::count);
 inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames{
-    "sort", "cells", "pairs", "update", "failure", "boundaries", "time_step", "checks", "output"};
+    "sort",       "cells",      "pairs",     "update", "failure",
+    "plasticity", "boundaries", "time_step", "checks", "output"};
 
 struct TraceEvent {
   Phase phase;

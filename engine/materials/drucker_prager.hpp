@@ -57,6 +57,7 @@ class DruckerPrager {
       .fields = {},
       .state = kDruckerPragerState,
       .writes_pressure = true,
+      .phase = Phase::plasticity,
   };
 
   explicit DruckerPrager(const Material& m) : elastic_(linear_elastic_response(m)) {

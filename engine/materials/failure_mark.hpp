@@ -50,6 +50,7 @@ class FailureMark {
       .keys = kFailureMarkKeys,
       .fields = {},
       .needs_effect = Effect::failure,
+      .phase = Phase::failure,
   };
   explicit FailureMark(const Material& m)
       : elastic_(linear_elastic_response(m)), strength_(strength_of(m)) {}

@@ -39,6 +39,7 @@ struct ModelInfo {
   std::optional<Effect> needs_effect = std::nullopt;  // a module the scene must name
   std::span<const StateComponent> state = {};         // its components of Field::model_state
   bool writes_pressure = false;                       // its update writes Field::pressure_shift
+  Phase phase = Phase::update;  // the timing table's row of its stress update, if it has one
 };
 
 // The pressure p(rho, e) of a model's law plus the shift its update wrote, where one exists.

@@ -1,4 +1,4 @@
-// The pair terms of rate_pair.hpp for 2D in double, eight candidates at a time with AVX-512:
+// The pair terms of pair_terms.hpp for 2D in double, eight candidates at a time with AVX-512:
 // the functor takes each range of i's candidates straight from the cell-sorted arrays (the
 // partners of a range are adjacent in memory), tests the distance in vector lanes and works
 // out the terms of the pairs within the support, masked, with no gathering of the pairs
@@ -13,8 +13,8 @@
 // (the shared distance test, within_support.hpp), the result does not depend on the thread
 // count (the traversal is the same) and agrees with RatePair to round-off
 // (tests/unit/physics/test_rate_pair_lanes.cpp, in the builds with AVX-512: release).
-// Covers the effects the pit uses (viscosity, energy, any coupling applied per particle);
-// artificial stress, the pairwise coupling, gradient correction and cracks take RatePair.
+// Takes every term but the artificial stress, whose kernel value W(r) has no lane form yet;
+// that term and cracks (the crack filter takes pairs one by one) take RatePair.
 #pragma once
 
 #include "engine/neighbours/within_support.hpp"
@@ -28,61 +28,64 @@ namespace iksph {
 // Whether a step's pair terms take the lanes (double precision is in the macro).
 template <int D, class Terms>
 inline constexpr bool rate_pair_in_lanes = bool(IKSPH_RATE_PAIR_LANES) && D == 2 &&
-                                           !Terms::artificial_stress
-                                           && Terms::coupling != Coupling::pairwise &&
-                                           !Terms::gradient_correction;
+                                           !Terms::artificial_stress;
 
 #if IKSPH_RATE_PAIR_LANES
 
 template <class Terms>
 struct RatePairLanes {
-  using V = __m512d;  // GCC's vector type: + - * / act lane by lane
+  // GCC's vector type (+ - * / act lane by lane): __m512d without its may_alias attribute,
+  // which a template argument would drop with a warning.
+  typedef double V __attribute__((vector_size(64)));
+  static_assert(rate_pair_in_lanes<2, Terms>, "the lanes do not take these terms");
   RatePairData<2> d;
-  // The kernel's and the viscosity's constants, worked out once.
-  CubicSpline<2>::FactorScales kernel_scales;
-  Real spread_floor;
+  CubicSpline<2>::FactorScales kernel_scales;  // worked out once
 
   RatePairLanes(const RatePairData<2>& data, const CubicSpline<2>& kernel)
-      : d(data),
-        kernel_scales(kernel.factor_scales()),
-        spread_floor(Real(0.01) * data.h * data.h) {}
+      : d(data), kernel_scales(kernel.factor_scales()) {}
 
-  // Particle i's inputs in every lane, and its eight sums lane by lane.
-  static constexpr int sum_drho = 0, sum_acceleration = 1, sum_velocity_gradient = 3,
-                       sum_energy = 7;
-  struct Own {
-    V v[2], stress[3], rho, mass, volume, sound_speed;
-    V sum[8];
-  };
+  using Own = PairOwn<2, V>;
 
   static V all(Real value) { return _mm512_set1_pd(value); }
   // The zero-masked forms with every lane set (0xff) stand for the plain intrinsics, whose
   // undefined inputs GCC 12 warns of.
 
-  Own own(Index i) const {
-    Own o;
-    for (int k = 0; k < 2; ++k)
-      o.v[k] = all(d.v[k][i]);
-    for (int k = 0; k < 3; ++k)
-      o.stress[k] = all(d.specific_stress[k][i]);
-    o.rho = all(d.rho[i]);
-    o.mass = all(d.mass[i]);
-    o.volume = all(d.volume[i]);
-    o.sound_speed = all(Terms::viscosity ? d.sound_speed[i] : 0);
-    for (V& s : o.sum)
-      s = all(0);
-    return o;
-  }
+  // The partners j + lane of the lanes in `in` (pair_terms.hpp): one masked load or store per
+  // array for all eight, since they are adjacent particles; zero in the other lanes.
+  struct Partner {
+    Index j;
+    __mmask8 in;
+    static V splat(Real value) { return all(value); }
+    static V min_zero(V value) { return _mm512_maskz_min_pd(0xff, value, all(0)); }
+    V load(const Real* field) const { return _mm512_maskz_loadu_pd(in, field + j); }
+    void add(Real* field, V value) const {
+      _mm512_mask_storeu_pd(field + j, in, _mm512_maskz_loadu_pd(in, field + j) + value);
+    }
+    void add_own(V& sum, V f, V value) const { sum = _mm512_mask3_fmadd_pd(f, value, sum, in); }
+    void subtract_own(V& sum, V f, V value) const {
+      sum = _mm512_mask3_fnmadd_pd(f, value, sum, in);
+    }
+  };
+
+  Own own(Index i) const { return pair_own<2, Terms, V>(d, i, all); }
 
   void flush(const Own& o, Index i) const {
+    const V sums[8] = {o.drho,
+                       o.acceleration[0],
+                       o.acceleration[1],
+                       o.velocity_gradient[0],
+                       o.velocity_gradient[1],
+                       o.velocity_gradient[2],
+                       o.velocity_gradient[3],
+                       o.denergy};
     alignas(64) Real total[8];
-    _mm512_store_pd(total, sums_across_lanes(o.sum));
-    d.drho[i] += total[sum_drho];
+    _mm512_store_pd(total, sums_across_lanes(sums));
+    d.drho[i] += total[0];
     for (int k = 0; k < 2; ++k)
-      d.acceleration[k][i] += total[sum_acceleration + k];
+      d.acceleration[k][i] += total[1 + k];
     for (int k = 0; k < 4; ++k)
-      d.velocity_gradient[k][i] += total[sum_velocity_gradient + k];
-    if constexpr (Terms::energy) d.denergy[i] += total[sum_energy];
+      d.velocity_gradient[k][i] += total[3 + k];
+    if constexpr (Terms::energy) d.denergy[i] += total[7];
   }
 
   // Lane k of the result: the sum of s[k]'s lanes, all eight at once, in a fixed order (three
@@ -108,8 +111,10 @@ struct RatePairLanes {
 
   // i's pairs among the candidates [j_begin, j_end); returns how many lie within the support
   // (coincident particles counted, though they add nothing: no direction, no gradient).
-  std::size_t candidates(Own& o, Index i, const PositionView<2>& pos, Index j_begin, Index j_end,
-                         Real r2max) const {
+  // Inlined into the traversal, where i's sums are a local whose address does not escape:
+  // out of line they would go through memory at every masked store, which may alias them.
+  [[gnu::always_inline]] std::size_t candidates(Own& o, Index i, const PositionView<2>& pos,
+                                                Index j_begin, Index j_end, Real r2max) const {
     // The arrays' addresses in registers: a copy the partners' stores cannot alias.
     const RatePairData<2> data = d;
     const double* const x[2] = {pos.x[0], pos.x[1]};
@@ -120,55 +125,10 @@ struct RatePairLanes {
       if (c.within == 0) continue;
       kept += _mm_popcnt_u32(c.within);
       const __mmask8 in = _mm512_mask_cmp_pd_mask(c.within, c.r2, all(0), _CMP_NEQ_OQ);
-      add_pairs(data, o, j, in, c.dx, c.dy, c.r2);
+      const V xij[2] = {c.dx, c.dy};
+      add_pair_terms<2, Terms>(data, o, Partner{j, in}, xij, c.r2, gradient_factor(in, c.r2));
     }
     return kept;
-  }
-
-  // The pairs (i, j + lane) of the lanes in `in`, each term as RatePair::operator() has it.
-  void add_pairs(const RatePairData<2>& data, Own& o, Index j, __mmask8 in, V dx, V dy,
-                 V r2) const {
-    const auto load = [&](const Real* from) { return _mm512_maskz_loadu_pd(in, from + j); };
-    const V factor = gradient_factor(in, r2);
-    const V gx = dx * factor, gy = dy * factor;
-    const V vx = o.v[0] - load(data.v[0]), vy = o.v[1] - load(data.v[1]);
-    // The symmetric layout (tensor.hpp): xx, yy, xy.
-    V a00 = o.stress[0] + load(data.specific_stress[0]);
-    V a11 = o.stress[1] + load(data.specific_stress[1]);
-    const V a01 = o.stress[2] + load(data.specific_stress[2]);
-    if constexpr (Terms::viscosity) {
-      const V pi = viscous_pressure(data, o, load, vx * dx + vy * dy, r2);
-      a00 -= pi;
-      a11 -= pi;
-    }
-    const V fx = a00 * gx + a01 * gy, fy = a01 * gx + a11 * gy;
-    const V side_i = load(data.mass), side_j = o.mass;
-    const V divergence = vx * gx + vy * gy;
-    o.sum[sum_drho] = _mm512_mask3_fmadd_pd(side_i, divergence, o.sum[sum_drho], in);
-    add_to_partners(data.drho + j, in, side_j * divergence);
-    V& ax = o.sum[sum_acceleration];
-    V& ay = o.sum[sum_acceleration + 1];
-    ax = _mm512_mask3_fmadd_pd(side_i, fx, ax, in);
-    ay = _mm512_mask3_fmadd_pd(side_i, fy, ay, in);
-    add_to_partners(data.acceleration[0] + j, in, -(side_j * fx));
-    add_to_partners(data.acceleration[1] + j, in, -(side_j * fy));
-    if constexpr (Terms::energy) {
-      const V work = all(0.5) * (vx * fx + vy * fy);
-      o.sum[sum_energy] = _mm512_mask3_fnmadd_pd(side_i, work, o.sum[sum_energy], in);
-      add_to_partners(data.denergy + j, in, -(side_j * work));
-    }
-    const V volume_i = load(data.volume), volume_j = o.volume;
-    const V outer[4] = {vx * gx, vx * gy, vy * gx, vy * gy};
-    for (int k = 0; k < 4; ++k) {
-      V& l = o.sum[sum_velocity_gradient + k];
-      l = _mm512_mask3_fnmadd_pd(volume_i, outer[k], l, in);
-      add_to_partners(data.velocity_gradient[k] + j, in, -(volume_j * outer[k]));
-    }
-  }
-
-  // Eight partners are eight adjacent particles: one masked load and store each.
-  static void add_to_partners(Real* at, __mmask8 in, V value) {
-    _mm512_mask_storeu_pd(at, in, _mm512_maskz_loadu_pd(in, at) + value);
   }
 
   // CubicSpline::from_squared in lanes (both pieces, one kept), in the lanes of `in` only (no
@@ -180,19 +140,6 @@ struct RatePairLanes {
     const V near = all(kernel_scales.near) * (all(-2) + all(1.5) * q);
     const V far = all(kernel_scales.far) * t * t * _mm512_maskz_div_pd(in, r, r2);
     return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, all(1), _CMP_LT_OQ), far, near);
-  }
-
-  // Pi_ij of the artificial viscosity (RatePair::pair_tensor), zero for receding pairs.
-  template <class Load>
-  V viscous_pressure(const RatePairData<2>& data, const Own& o, const Load& load, V v_dot_x,
-                     V r2) const {
-    const V approach = _mm512_maskz_min_pd(0xff, v_dot_x, all(0));
-    const V spread = r2 + all(spread_floor);
-    const V rho = all(0.5) * (o.rho + load(data.rho));
-    const V inverse = all(1) / (spread * rho);
-    const V mu = all(data.h) * approach * rho * inverse;
-    const V c = all(0.5) * (o.sound_speed + load(data.sound_speed));
-    return (all(-data.alpha) * c * mu + all(data.beta) * mu * mu) * (spread * inverse);
   }
 };
 

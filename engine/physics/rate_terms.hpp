@@ -1,6 +1,6 @@
 // The rate pair terms of a step summed over the traversal by the path this build and the
 // terms allow: the vector lanes (rate_pair_lanes.hpp: 2D, double, AVX-512, the terms they
-// cover, no cracks) or RatePair pair by pair (rate_pair.hpp), through the crack filter when
+// take, no cracks) or RatePair pair by pair (rate_pair.hpp), through the crack filter when
 // the scene has cracks. Both give the same pairs and agree to round-off
 // (tests/unit/physics/test_rate_pair_lanes.cpp); the skeleton only asks for the sums.
 #pragma once

@@ -106,10 +106,6 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<SceneBody> bodies;
   std::vector<double> gravity;
-  double viscosity_alpha = 1.0, viscosity_beta = 1.0;
-  double artificial_stress_epsilon = 0.3;
-  int artificial_stress_exponent = 4;
-  double damping = 0;  // 1/s
   Coupling coupling = Coupling::paper;
   ModuleValues module_values;  // every numeric key of the [physics] tables
   TimeStepParameters time_step;

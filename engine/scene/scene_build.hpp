@@ -138,11 +138,6 @@ PhysicsParameters<D> build_parameters(const Scene& scene) {
   p.dx = scene.spacing;
   p.h_ratio = scene.smoothing_ratio;
   p.gravity = to_vec<D>(scene.gravity);
-  p.viscosity_alpha = scene.viscosity_alpha;
-  p.viscosity_beta = scene.viscosity_beta;
-  p.artificial_stress_epsilon = scene.artificial_stress_epsilon;
-  p.artificial_stress_exponent = scene.artificial_stress_exponent;
-  p.damping = scene.damping;
   p.coupling = scene.coupling;
   p.modules = scene.module_values;
   p.time_step = scene.time_step;

@@ -291,13 +291,6 @@ void read_physics(const TomlReader& r, Scene& scene) {
   scene.coupling =
       r.string(key(keys, "coupling")) == "pairwise" ? Coupling::pairwise : Coupling::paper;
   read_module_numbers(r, "physics", scene);
-  const ModuleValues& v = scene.module_values;
-  scene.viscosity_alpha = v.get(key(keys_of("physics.viscosity"), "alpha"));
-  scene.viscosity_beta = v.get(key(keys_of("physics.viscosity"), "beta"));
-  scene.artificial_stress_epsilon = v.get(key(keys_of("physics.artificial_stress"), "epsilon"));
-  scene.artificial_stress_exponent =
-      static_cast<int>(v.get(key(keys_of("physics.artificial_stress"), "exponent")));
-  scene.damping = v.get(key(keys, "damping"));
   r.reject_unknown_keys({keys});
 }
 

@@ -32,15 +32,11 @@ struct PhysicsParameters {
   Real dx = 0;         // initial particle spacing, m
   Real h_ratio = 1.3;  // h / dx
   Vec<D> gravity = Vec<D>::Zero();
-  Real viscosity_alpha = 1.0;
-  Real viscosity_beta = 1.0;
-  Real artificial_stress_epsilon = 0.3;
-  int artificial_stress_exponent = 4;
-  Real damping = 0;  // zeta in dv/dt -= zeta v, 1/s
   Coupling coupling = Coupling::paper;
-  // The modules' coefficients by their declarations; a coefficient a module added after these
-  // named ones reads from here (module_values.hpp), its default unless the scene sets it.
+  // The modules' coefficients (viscosity's alpha and beta, the damping rate, ...) by their
+  // declarations (module_values.hpp): the scene's value, else the declared default.
   ModuleValues modules;
+  bool damped = false;  // whether the stage damps (the rate is the module's `physics.damping`)
   TimeStepParameters time_step;
   FaultChecks checks;
 

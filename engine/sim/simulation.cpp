@@ -137,9 +137,10 @@ StepView<D> Simulation<D>::view() const {
   s.sound_speed = real(Field::sound_speed);
   s.pressure_shift = real(Field::pressure_shift);
   s.gravity = parameters_.gravity;
-  s.damping = parameters_.damping;
+  s.damping = parameters_.damped ? parameters_.modules.get(kDampingRate) : 0;
   s.coupling = effects_.has(Effect::failure) ? parameters_.coupling : Coupling::none;
-  s.artificial_stress_epsilon = parameters_.artificial_stress_epsilon;
+  if (effects_.has(Effect::artificial_stress))
+    s.artificial_stress_epsilon = parameters_.modules.get(kArtificialStressEpsilon);
   for (int k = 0; k < kEffectCount; ++k)
     s.on[k] = effects_.has(static_cast<Effect>(k));
   return s;
@@ -389,11 +390,15 @@ void Simulation<D>::accumulate_pair_terms() {
     for (int k = 0; k < NS; ++k)
       data.inverse_moment[k] = store_.real(Field::gradient_moment, k).data();
   }
-  data.h = kernel_.h();
-  data.alpha = parameters_.viscosity_alpha;
-  data.beta = parameters_.viscosity_beta;
-  data.inv_w_dx = 1 / kernel_.value(parameters_.dx);
-  data.stress_exponent = parameters_.artificial_stress_exponent;
+  data.set_smoothing_length(kernel_.h());
+  if (effects_.has(Effect::viscosity)) {
+    data.alpha = parameters_.modules.get(kViscosityAlpha);
+    data.beta = parameters_.modules.get(kViscosityBeta);
+  }
+  if (effects_.has(Effect::artificial_stress)) {
+    data.inv_w_dx = 1 / kernel_.value(parameters_.dx);
+    data.stress_exponent = static_cast<int>(parameters_.modules.get(kArtificialStressExponent));
+  }
 
   // Rates are sums: start from zero.
   for (Field f :
@@ -471,7 +476,6 @@ void Simulation<D>::after_step_hooks() {
 template <int D>
 void Simulation<D>::update_stresses() {
   const auto material_index = store_.integer(Field::material);
-  auto scope = timer_.measure(Phase::failure);
   StressUpdate<D> s;
   for (int k = 0; k < StressUpdate<D>::ND; ++k)
     s.deviatoric_stress[k] = store_.real(Field::deviatoric_stress, k).data();
@@ -490,6 +494,8 @@ void Simulation<D>::update_stresses() {
   }
   s.step = static_cast<Index>(steps_);
   for_each_stress_update(models_, [&](const auto& by_material) {
+    using Model = std::remove_cvref_t<decltype(*by_material.front())>;
+    auto scope = timer_.measure(Model::info.phase);
     for_each_particle(store_.size(), [&](Index i) {
       if (const auto* model = by_material[material_index[i]]) model->update(s, i);
     });

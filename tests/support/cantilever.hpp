@@ -52,8 +52,8 @@ struct Cantilever {
     }
     PhysicsParameters<2> p;
     p.dx = dx;
-    p.viscosity_alpha = 1;
-    p.viscosity_beta = 1;
+    p.modules.set(kViscosityAlpha, 1);
+    p.modules.set(kViscosityBeta, 1);
     return Simulation<2>(std::move(store), {m}, effects, p);
   }
 };

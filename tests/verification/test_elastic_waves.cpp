@@ -45,8 +45,8 @@ Simulation<2> make_bar(const BarSpec& spec, auto initial_vx) {
       store.real(Field::velocity, 0)[i] = initial_vx(store.position_of(i)[0]);
   PhysicsParameters<2> p;
   p.dx = kDx;
-  p.viscosity_alpha = 0.5;
-  p.viscosity_beta = 0;
+  p.modules.set(kViscosityAlpha, 0.5);
+  p.modules.set(kViscosityBeta, 0);
   return Simulation<2>(std::move(store), {m}, {Effect::viscosity}, p);
 }
 

@@ -35,7 +35,8 @@ Simulation<2> column(Real poisson_ratio) {
   p.dx = kDx;
   p.gravity = Vec<2>(0, -kGravity);
   // About the fundamental mode's angular frequency pi c / (2 H): close to critical.
-  p.damping = M_PI * ConstitutiveModel(m).wave_speed() / (2 * kHeight);
+  p.damped = true;
+  p.modules.set(kDampingRate, M_PI * ConstitutiveModel(m).wave_speed() / (2 * kHeight));
   // gradient_correction: without it the truncated supports at the free top soften the
   // lateral response, and K0 at 3.5 h below the surface came out 5.2 % low (0.4 % with it).
   return Simulation<2>(

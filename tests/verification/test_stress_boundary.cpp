@@ -85,7 +85,9 @@ TEST_CASE("a block confined by stress particles at 1 MPa reaches sigma = -1 MPa 
                    "effects = [\"stress_boundary\", \"viscosity\", \"damping\"]\n") +
       "\n[physics]\ndamping = 2000.0\n\n[[stages]]\nname = \"settle\"\nsteps = 1\ndamping = true\n";
   Simulation<2> sim = build_simulation<2>(parse_scene_text(text, "confined.toml"));
-  sim.parameters().damping = 2000;  // the stage's damping, applied here without the app
+  // The stage's damping, applied here without the app.
+  sim.parameters().modules.set(kDampingRate, 2000);
+  sim.parameters().damped = true;
   // The fundamental mode of the 0.5 m block: omega = pi c / L ~ 4.4e3 rad/s; zeta ~ omega / 2.
   while (sim.time() < 5e-3)
     sim.step();

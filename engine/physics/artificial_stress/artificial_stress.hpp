@@ -24,7 +24,7 @@ Mat<D> artificial_stress_tensor(const Mat<D>& sigma, Real rho, Real epsilon) {
   return q * principal.asDiagonal() * q.transpose();
 }
 
-// Per particle, at mid-step, R_i from the mid-step stress; the pair term is RatePair's.
+// Per particle, at mid-step, R_i from the mid-step stress; the pair term is in pair_terms.hpp.
 struct ArtificialStressHooks {
   static constexpr Effect effect = Effect::artificial_stress;
   template <int D>
@@ -59,6 +59,9 @@ inline constexpr KeySpec kArtificialStressKeys[] = {
      .lower = at_least(1),
      .upper = at_most(8)},
 };
+
+inline constexpr const KeySpec& kArtificialStressEpsilon = kArtificialStressKeys[1];
+inline constexpr const KeySpec& kArtificialStressExponent = kArtificialStressKeys[2];
 
 inline constexpr ModuleInfo kArtificialStressModule{
     .effect = Effect::artificial_stress,

@@ -17,6 +17,8 @@ inline constexpr KeySpec kDampingKeys[] = {
      .lower = at_least(0)},
 };
 
+inline constexpr const KeySpec& kDampingRate = kDampingKeys[0];
+
 inline constexpr ModuleInfo kDampingModule{
     .effect = Effect::damping,
     .name = "damping",
@@ -26,7 +28,7 @@ inline constexpr ModuleInfo kDampingModule{
     .phase = std::nullopt,
 };
 
-// The runner switches damping on and off per stage (Simulation::parameters().damping).
+// The runner switches damping on and off per stage (PhysicsParameters::damped).
 struct DampingHooks {
   static constexpr Effect effect = Effect::damping;
   template <int D>

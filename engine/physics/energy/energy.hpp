@@ -19,7 +19,7 @@ inline constexpr ModuleInfo kEnergyModule{
     .phase = std::nullopt,
 };
 
-// The energy's pair term is RatePair's; per particle it has its mid-step value for the
+// The energy's pair term is in pair_terms.hpp; per particle it has its mid-step value for the
 // pressure and its own corrector.
 struct EnergyHooks {
   static constexpr Effect effect = Effect::energy;

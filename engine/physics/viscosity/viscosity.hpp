@@ -1,6 +1,6 @@
 // The `viscosity` module: Monaghan's artificial viscosity (DESIGN.md 1.5),
 //   Pi_ij = (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij for approaching pairs, else 0,
-// a pair term of the momentum and energy sums (RatePair::pair_tensor and the vector lanes).
+// a pair term of the momentum and energy sums (viscous_pressure in pair_terms.hpp).
 #pragma once
 
 #include "engine/modules/module_info.hpp"
@@ -28,6 +28,9 @@ inline constexpr KeySpec kViscosityKeys[] = {
      .help = "the quadratic (shock) coefficient",
      .lower = at_least(0)},
 };
+
+inline constexpr const KeySpec& kViscosityAlpha = kViscosityKeys[1];
+inline constexpr const KeySpec& kViscosityBeta = kViscosityKeys[2];
 
 inline constexpr ModuleInfo kViscosityModule{
     .effect = Effect::viscosity,

@@ -1,9 +1,9 @@
 // RatePair (rate_pair.hpp) taken through the library's traversal (for_each_pair) against an
 // all-pairs O(N^2) evaluation of the same rates, written here from the formulas of the header
-// of rate_pair.hpp and DESIGN.md 1.2, 1.3 and 1.5: continuity, momentum with the artificial
+// of pair_terms.hpp and DESIGN.md 1.2, 1.3 and 1.5: continuity, momentum with the artificial
 // viscosity and the artificial stress, energy, velocity gradient, with the coupling that acts
 // per pair (pairwise) and without one (none; the paper coupling scales a particle's sums
-// after them). The reference shares nothing with RatePair but the inputs: its own cubic
+// after them), with and without the gradient correction's G~ = (M_i + M_j) / 2 G_ij. The reference shares nothing with RatePair but the inputs: its own cubic
 // spline, every ordered pair (i, j), j != i, summed from particle i's side only, in index
 // order, with no cut-off test (the kernel and its gradient are zero from 2h on, and zero
 // from a coincident partner). So the traversal's pairs, its symmetric writes, the kernel's
@@ -69,6 +69,7 @@ struct Inputs {
   CellGrid<D> grid;
   std::vector<Vec<D>> v;
   std::vector<Mat<D>> S, R;  // sigma / rho^2 and the artificial stress, per particle
+  std::vector<Mat<D>> M;     // the inverse moment of the gradient correction
   std::vector<Real> rho, c, eta, volume;
   std::vector<std::vector<Real>> columns;  // the same, one array per component
 
@@ -99,13 +100,14 @@ struct Inputs {
       // f^n of that size too near dx: a wrong term of any of them shows.
       S.push_back(symmetric(0.1));
       R.push_back(symmetric(0.05));
+      M.push_back(Mat<D>::Identity() + symmetric(0.2));  // near I, positive definite
       rho.push_back(1000 * (1 + 0.1 * u(rng)));
       c.push_back(50 * (1 + 0.1 * u(rng)));
       eta.push_back(i % 5 == 0 ? 0 : unit(rng));  // some failed, the rest part way
       mass[i] = 10 * (1 + 0.1 * u(rng));
       volume.push_back(mass[i] / rho[i]);
     }
-    columns.assign(D + 2 * NS, std::vector<Real>(n));
+    columns.assign(D + 3 * NS, std::vector<Real>(n));
     for (Index i = 0; i < n; ++i) {
       for (int k = 0; k < D; ++k)
         columns[k][i] = v[i][k];
@@ -113,6 +115,7 @@ struct Inputs {
         for (int q = p; q < D; ++q) {
           columns[D + sym_index<D>(p, q)][i] = S[i](p, q);
           columns[D + NS + sym_index<D>(p, q)][i] = R[i](p, q);
+          columns[D + 2 * NS + sym_index<D>(p, q)][i] = M[i](p, q);
         }
     }
   }
@@ -127,6 +130,7 @@ struct Inputs {
     for (int k = 0; k < NS; ++k) {
       d.specific_stress[k] = columns[D + k].data();
       d.artificial_stress[k] = columns[D + NS + k].data();
+      d.inverse_moment[k] = columns[D + 2 * NS + k].data();
     }
     for (int k = 0; k < D * D; ++k)
       d.velocity_gradient[k] = rates[1 + D + k].data();
@@ -137,7 +141,7 @@ struct Inputs {
     d.eta = eta.data();
     d.drho = rates[0].data();
     d.denergy = rates[1 + D + D * D].data();
-    d.h = kH;
+    d.set_smoothing_length(kH);
     d.alpha = kAlpha;
     d.beta = kBeta;
     d.inv_w_dx = 1 / kernel<D>(kDx);
@@ -169,6 +173,9 @@ Rates<D> all_pairs(const Inputs<D>& in, Rates<D>& scale, std::size_t& pairs_with
       // G_ij = g_ij, or eta_i eta_j g_ij under the pairwise coupling.
       const Real coupling = Terms::coupling == Coupling::pairwise ? in.eta[i] * in.eta[j] : 1;
       const Vec<D> G = coupling * kernel_gradient<D>(xij);
+      // The conservative sums take the corrected G~ = (M_i + M_j) / 2 G_ij, the velocity
+      // gradient the plain G (corrected per particle afterwards).
+      const Vec<D> Gc = Terms::gradient_correction ? Vec<D>(0.5 * (in.M[i] + in.M[j]) * G) : G;
       // The momentum's tensor: S_i + S_j - Pi_ij I + (R_i + R_j) f_ij^n.
       Mat<D> A = in.S[i] + in.S[j];
       if (Terms::viscosity && vij.dot(xij) < 0) {
@@ -179,14 +186,14 @@ Rates<D> all_pairs(const Inputs<D>& in, Rates<D>& scale, std::size_t& pairs_with
       }
       if (Terms::artificial_stress)
         A += (in.R[i] + in.R[j]) * std::pow(kernel<D>(r) / kernel<D>(kDx), kStressExponent);
-      add(0, i, mass[j] * vij.dot(G));
-      const Vec<D> AG = A * G;
+      add(0, i, mass[j] * vij.dot(Gc));
+      const Vec<D> AG = A * Gc;
       for (int k = 0; k < D; ++k)
         add(1 + k, i, mass[j] * AG[k]);
       for (int a = 0; a < D; ++a)
         for (int b = 0; b < D; ++b)
           add(1 + D + a * D + b, i, -(mass[j] / in.rho[j]) * vij[a] * G[b]);
-      // The energy takes the momentum's tensor, the "..." of rate_pair.hpp's header included:
+      // The energy takes the momentum's tensor, the "..." of pair_terms.hpp's header included:
       // A : (v_ij (x) G_ij) = v_ij . (A G_ij).
       if (Terms::energy) add(1 + D + D * D, i, -Real(0.5) * mass[j] * vij.dot(AG));
     }
@@ -252,7 +259,10 @@ TEMPLATE_TEST_CASE_SIG("RatePair through the traversal equals an all-pairs evalu
   SECTION("artificial stress, viscosity and energy") {
     check_against_all_pairs<D, PairTerms<true, true, true, Coupling::none, false>>();
   }
+  SECTION("gradient correction, viscosity and energy") {
+    check_against_all_pairs<D, PairTerms<true, false, true, Coupling::none, true>>();
+  }
   SECTION("pairwise coupling, every term") {
-    check_against_all_pairs<D, PairTerms<true, true, true, Coupling::pairwise, false>>();
+    check_against_all_pairs<D, PairTerms<true, true, true, Coupling::pairwise, true>>();
   }
 }

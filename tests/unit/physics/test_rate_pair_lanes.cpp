@@ -1,5 +1,5 @@
 // The pair terms in vector lanes (rate_pair_lanes.hpp) against RatePair's one pair at a time:
-// the same pairs, the same rates to round-off, for every combination of terms they cover;
+// the same pairs, the same rates to round-off, for the combinations of terms they take;
 // and bit for bit the same for any thread count. Only builds with AVX-512 have the lanes (the
 // release preset, which CI runs too).
 #include <omp.h>
@@ -25,7 +25,7 @@ constexpr Real kDx = 0.1, kH = 1.3 * kDx;
 struct PairInputs {
   ParticleStore<2> store = test::lattice<2>(30, kDx, 0.3, 5);
   CellGrid<2> grid;
-  std::vector<std::vector<Real>> inputs;  // v (2), S (3), rho, c, volume
+  std::vector<std::vector<Real>> inputs;  // v (2), S (3), rho, c, volume, eta, M^-1 (3)
   std::vector<std::vector<Real>> rates;   // drho, acceleration (2), L (4), de
 
   PairInputs() {
@@ -37,7 +37,7 @@ struct PairInputs {
     std::mt19937 rng(3);
     std::uniform_real_distribution<Real> u(-1, 1);
     const Index n = store.size();
-    inputs.assign(8, std::vector<Real>(n));
+    inputs.assign(12, std::vector<Real>(n));
     for (Index i = 0; i < n; ++i) {
       for (int k = 0; k < 2; ++k)
         inputs[k][i] = u(rng);  // v, m/s
@@ -46,6 +46,11 @@ struct PairInputs {
       inputs[5][i] = 1000 * (1 + 0.1 * u(rng));  // rho
       inputs[6][i] = 50 * (1 + 0.1 * u(rng));    // c
       inputs[7][i] = 0.01 * (1 + 0.1 * u(rng));  // m / rho
+      inputs[8][i] = i % 5 == 0 ? 0 : 0.5 * (1 + u(rng));  // eta: some failed
+      // An inverse moment near the identity, symmetric positive definite.
+      inputs[9][i] = 1 + 0.2 * u(rng);
+      inputs[10][i] = 1 + 0.2 * u(rng);
+      inputs[11][i] = 0.2 * u(rng);
     }
     auto mass = store.real(Field::mass);
     for (Index i = 0; i < n; ++i)
@@ -64,12 +69,15 @@ struct PairInputs {
     d.rho = inputs[5].data();
     d.sound_speed = inputs[6].data();
     d.volume = inputs[7].data();
+    d.eta = inputs[8].data();
+    for (int k = 0; k < 3; ++k)
+      d.inverse_moment[k] = inputs[9 + k].data();
     d.mass = store.real(Field::mass).data();
     d.drho = rates[0].data();
     for (int k = 0; k < 4; ++k)
       d.velocity_gradient[k] = rates[3 + k].data();
     d.denergy = rates[7].data();
-    d.h = kH;
+    d.set_smoothing_length(kH);
     d.alpha = 1.5;  // unequal, so that swapping them shows
     d.beta = 0.7;
     return d;
@@ -143,6 +151,15 @@ TEST_CASE("pair terms in vector lanes equal the one-pair-at-a-time terms", "[phy
   }
   SECTION("energy") {
     check_lanes_against_pairs<PairTerms<false, false, true, Coupling::none, false>>();
+  }
+  SECTION("pairwise coupling") {
+    check_lanes_against_pairs<PairTerms<true, false, true, Coupling::pairwise, false>>();
+  }
+  SECTION("gradient correction") {
+    check_lanes_against_pairs<PairTerms<true, false, true, Coupling::none, true>>();
+  }
+  SECTION("all the lanes take") {
+    check_lanes_against_pairs<PairTerms<true, false, true, Coupling::pairwise, true>>();
   }
 }
 

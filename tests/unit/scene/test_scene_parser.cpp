@@ -336,7 +336,7 @@ TEST_CASE("the modules' numbers reach the parameters by their declarations", "[s
   CHECK(s.module_values.get(beta) == 1.0);  // the declared default
   const PhysicsParameters<2> p = build_parameters<2>(s);
   CHECK(p.modules.get(alpha) == 2.5);
-  CHECK(p.viscosity_alpha == 2.5);
+  CHECK(p.modules.get(kViscosityAlpha) == 2.5);
   // A key nobody set reads as its default, from the declaration alone.
   CHECK(ModuleValues().get(kArtificialStressKeys[2]) == 4);
   require_refused(

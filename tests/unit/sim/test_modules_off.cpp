@@ -81,6 +81,14 @@ TEST_CASE("a module's pass runs only when it is on and has work", "[sim][modules
   weak.set("cohesion", 1e9);
   Simulation<2> marked = block({Effect::failure}, weak);
   CHECK(timed(marked, Phase::failure));
+  CHECK_FALSE(timed(marked, Phase::plasticity));
+  // A plastic model's return map is timed as its own row, with no effect to name.
+  Material plastic = test::soft_solid();
+  plastic.model = "drucker_prager";
+  plastic.set("cohesion", 1e9);
+  Simulation<2> returned = block({}, plastic);
+  CHECK(timed(returned, Phase::plasticity));
+  CHECK_FALSE(timed(returned, Phase::failure));
   // stress_boundary on: its after-step pass runs.
   Simulation<2> bounded = block({Effect::stress_boundary});
   CHECK(timed(bounded, Phase::boundaries));

@@ -20,6 +20,7 @@
 #include <numbers>
 
 #include "engine/materials/linear_elastic.hpp"
+#include "engine/materials/plastic_keys.hpp"
 #include "engine/particles/role.hpp"
 
 namespace iksph {
@@ -27,23 +28,9 @@ namespace iksph {
 inline constexpr KeySpec kDruckerPragerKeys[] = {
     kElasticKeys[0],
     kElasticKeys[1],
-    {.table = "materials",
-     .name = "cohesion",
-     .kind = KeyKind::number,
-     .unit = "Pa",
-     .help = "c",
-     .lower = at_least(0)},
-    {.table = "materials",
-     .name = "friction_angle",
-     .kind = KeyKind::number,
-     .fallback = "0.0",
-     .unit = "degree",
-     .help = "phi",
-     .lower = at_least(0),
-     .upper = below(90)},
+    kPlasticStrengthKeys[0],
+    kPlasticStrengthKeys[1],
 };
-
-inline constexpr StateComponent kDruckerPragerState[] = {{"plastic_shear_strain", "-"}};
 
 class DruckerPrager {
  public:
@@ -55,7 +42,7 @@ class DruckerPrager {
           "`plastic_shear_strain`",
       .keys = kDruckerPragerKeys,
       .fields = {},
-      .state = kDruckerPragerState,
+      .state = kPlasticShearStrain,
       .writes_pressure = true,
       .phase = Phase::plasticity,
   };

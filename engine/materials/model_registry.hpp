@@ -17,6 +17,7 @@
 #include "engine/materials/failure_mark.hpp"
 #include "engine/materials/linear_elastic.hpp"
 #include "engine/materials/mie_gruneisen.hpp"
+#include "engine/materials/mohr_coulomb.hpp"
 
 namespace iksph {
 
@@ -26,7 +27,8 @@ struct ModelList {
   static constexpr std::array<ModelInfo, sizeof...(Models)> infos{Models::info...};
 };
 
-using MaterialModels = ModelList<LinearElastic, MieGruneisen, FailureMark, DruckerPrager>;
+using MaterialModels =
+    ModelList<LinearElastic, MieGruneisen, FailureMark, DruckerPrager, MohrCoulomb>;
 
 // A model with a stress update after the step (model_info.hpp); the others cost no pass.
 template <class Model>

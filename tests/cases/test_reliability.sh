@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Reliability of long runs (issue 8): the same bits on 1, 2 and 4 threads and on a repeated
-# run; a run killed with SIGKILL and resumed ends in the same bits as one never interrupted;
+# run, for the reduced pit and a plastic soil; a run killed with SIGKILL and resumed ends in the
+# same bits as one never interrupted, and a resumed plastic run carries the plastic state;
 # damaged checkpoints and checkpoints of another scene are refused; a numerical fault leaves the
 # last good frame and a failed summary; the hard cases stay finite with bounded energy.
 # Usage: test_reliability.sh IKSPH_BINARY SOURCE_DIR
@@ -45,6 +46,22 @@ for case in crack pit; do
 done
 [ "$quick" = 1 ] || [ "$(hash_of "$work/pit_again")" = "$(hash_of "$work/pit_t1")" ] ||
   fail "repeated pit run differs"
+
+# --- Plastic soil (mohr_coulomb, tests/scenes/plastic_column.toml): the same bits on every
+# thread count; a run resumed half-way carries the pressure shift and the plastic strain.
+plastic=$src/tests/scenes/plastic_column.toml
+for t in $threads; do
+  run "$plastic" --out "$work/plastic_t$t" --max-steps 400 --threads $t ||
+    fail "plastic column on $t threads"
+  [ "$(hash_of "$work/plastic_t$t")" = "$(hash_of "$work/plastic_t1")" ] ||
+    fail "plastic column: $t threads differ from 1"
+done
+run "$plastic" --out "$work/plastic_half" --max-steps 200 --checkpoint-every 200 --threads 1 ||
+  fail "plastic column, first half"
+run "$plastic" --resume "$work/plastic_half" --max-steps 400 --threads 2 ||
+  fail "plastic column resume exited $?"
+[ "$(hash_of "$work/plastic_half")" = "$(hash_of "$work/plastic_t1")" ] ||
+  fail "plastic column resumed ends in $(hash_of "$work/plastic_half"), uninterrupted in $(hash_of "$work/plastic_t1")"
 
 # --- Killed mid-way (after the first excavation), resumed: the same final bits and history.
 # The program itself in the background (not through a shell function), so that $! is its pid.

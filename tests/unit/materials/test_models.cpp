@@ -4,8 +4,12 @@
 // A new model adds its TEST_CASE here.
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "engine/materials/model_registry.hpp"
 
@@ -269,4 +273,227 @@ TEST_CASE("drucker_prager: a plane-strain biaxial test reaches the closed-form l
     CHECK(std::abs(q.tau[3]) < 1e-10 * limit);
     if (phi == 0) CHECK(radius == Approx(10e3).epsilon(1e-10));  // Tresca: (s1 - s3)/2 = c
   }
+}
+
+namespace {
+
+Material mohr_coulomb(Real cohesion, Real phi, Real psi) {
+  Material m = elastic("mohr_coulomb");
+  m.set("cohesion", cohesion).set("friction_angle", phi).set("dilatancy_angle", psi);
+  return m;
+}
+
+using Vec3 = MohrCoulombReturn::Vec3;
+
+// The particle's principal stresses, sorted (largest first), by the model's own decomposition.
+Vec3 sorted_principal(const ConstitutiveModel& m, OneParticle& q) {
+  const StressUpdate<2> s = q.view();
+  Mat3 frame;
+  Vec3 v = MohrCoulomb::principal_stresses<2>(
+      s.deviator(0) - s.pressure(0, m.elastic()) * Mat3::Identity(), frame);
+  std::sort(v.data(), v.data() + 3, std::greater<>());
+  return v;
+}
+
+// A particle at the total stress with in-plane principal values (major, minor) at `angle` and
+// sigma_zz, tension positive.
+OneParticle at_stress(const ConstitutiveModel& m, Real major, Real minor, Real angle, Real zz) {
+  const Real centre = 0.5 * (major + minor), radius = 0.5 * (major - minor);
+  const Real xx = centre + radius * std::cos(2 * angle), yy = centre - radius * std::cos(2 * angle);
+  const Real p = -(xx + yy + zz) / 3;
+  OneParticle q;
+  q.density = 2000 * (1 + p / m.bulk_modulus());
+  q.tau[0] = xx + p, q.tau[1] = yy + p, q.tau[2] = radius * std::sin(2 * angle), q.tau[3] = zz + p;
+  return q;
+}
+
+}  // namespace
+
+TEST_CASE("mohr_coulomb: the principal return lands on the surface, by the flow rule",
+          "[materials][plasticity]") {
+  constexpr Real c = 10e3, K = 2e7, G = 1.2e7;
+  const Real none = MohrCoulombReturn::kNoCutOff;
+  for (const Real phi : {0.0, 20.0, 40.0})
+    for (const Real psi : {0.0, phi})
+      for (const Real cutoff : {none, 0.5 * c}) {
+        const MohrCoulombReturn surface(c, phi, psi, cutoff, K, G);
+        const Real sin_psi = std::sin(psi * M_PI / 180);
+        int plastic = 0, planes = 0, corners = 0, apex = 0;
+        std::vector<std::pair<Vec3, Vec3>> returns;  // (trial, returned)
+        std::vector<Vec3> admissible;
+        // Trials on a grid of principal space, sorted: mean stress from 300 kPa compression to
+        // 60 kPa tension, deviators up to 400 kPa in six Lode directions.
+        for (const Real mean : {-300e3, -40e3, -2e3, 8e3, 60e3})
+          for (const Real size : {0.0, 5e3, 60e3, 400e3})
+            for (const Real lode : {0.0, 0.4, 1.0, 1.6, 2.5, 3.1}) {
+              Vec3 trial =
+                  Vec3::Constant(mean) + size * Vec3(std::cos(lode), std::cos(lode - 2 * M_PI / 3),
+                                                     std::cos(lode + 2 * M_PI / 3));
+              std::sort(trial.data(), trial.data() + 3, std::greater<>());
+              INFO("phi " << phi << ", psi " << psi << ", cut-off " << cutoff << ", trial "
+                          << trial.transpose());
+              Vec3 sigma = trial;
+              const auto o = surface.apply(sigma);
+              // Every plane satisfied to round-off: 1e-10 of the larger of the stresses and the
+              // strength (the solves round at some 1e-16 of it).
+              CHECK(surface.worst_violation(sigma) <= 1e-10);
+              admissible.push_back(sigma);
+              if (!o.plastic) {
+                CHECK(surface.worst_violation(trial) <= 1e-12);
+                CHECK(sigma == trial);
+                continue;
+              }
+              ++plastic;
+              returns.emplace_back(trial, sigma);
+              // On the surface: some plane is active, to round-off.
+              CHECK(surface.worst_violation(sigma) >= -1e-10);
+              // Idempotent: the returned state is not returned again.
+              Vec3 again = sigma;
+              CHECK_FALSE(surface.apply(again).plastic);
+              // The order of the principal stresses stays.
+              CHECK(sigma[0] >= sigma[1] - 1e-10 * 400e3);
+              CHECK(sigma[1] >= sigma[2] - 1e-10 * 400e3);
+              if (o.active == 1) {
+                // The Mohr-Coulomb plane alone: sigma moves along D b, b = (m, 0, -1), so the
+                // mean stress changes by K (m - 1) dlambda and sigma_1 - sigma_3 by 2 G (m +
+                // 1) dlambda: their ratio is K sin psi / G / 2, sigma_2 moves with the mean.
+                ++planes;
+                const Vec3 change = trial - sigma;
+                const Real mean_change = change.sum() / 3, radial = change[0] - change[2];
+                CHECK(radial > 0);
+                CHECK(mean_change == Approx(K * sin_psi / (2 * G) * radial).margin(1e-9 * radial));
+              }
+              corners += std::popcount(static_cast<unsigned>(o.active)) >= 2;
+              apex += o.to_apex;
+            }
+        CHECK(plastic > 40);  // the grid reaches far beyond the surface
+        CHECK(planes >= 2);
+        CHECK(corners > 5);
+        // Beyond the apex no set of the sextant's planes is admissible: the apex return.
+        if (phi > 0 && cutoff == none) CHECK(apex > 0);
+        // Associated flow (psi = phi) is the closest point in the energy norm, over a convex
+        // set: (trial - sigma)^T D^-1 (sigma* - sigma) <= 0 for every admissible sigma*. Checked
+        // against every state the grid found admissible; the apex return included. The
+        // returned states round at 1e-16 of the grid's 400 kPa: 1e-10 |trial - sigma| 400 kPa
+        // / G leaves room for that, and a return off by 1 mPa shows.
+        if (psi == phi) {
+          const Real lame = K - 2 * G / 3;
+          const Mat3 compliance = (lame * Mat3::Ones() + 2 * G * Mat3::Identity()).inverse();
+          for (const auto& [trial, sigma] : returns)
+            for (const Vec3& other : admissible) {
+              const Real product = (trial - sigma).dot(compliance * (other - sigma));
+              CHECK(product <= 1e-10 * (trial - sigma).norm() * 400e3 / G);
+            }
+        }
+      }
+}
+
+TEST_CASE("mohr_coulomb: the apex and the tension cut-off", "[materials][plasticity]") {
+  constexpr Real c = 10e3, K = 2e7, G = 1.2e7;
+  const Real cot = 1 / std::tan(30 * M_PI / 180);
+  for (const Real psi : {0.0, 30.0}) {
+    INFO("psi " << psi);
+    // Hydrostatic tension beyond the apex c cot phi: to the apex.
+    const MohrCoulombReturn surface(c, 30, psi, MohrCoulombReturn::kNoCutOff, K, G);
+    CHECK(surface.apex() == Approx(c * cot).epsilon(1e-14));
+    Vec3 sigma = Vec3::Constant(2 * c * cot);
+    surface.apply(sigma);
+    for (int a = 0; a < 3; ++a)
+      CHECK(sigma[a] == Approx(c * cot).epsilon(1e-12));
+    // A cut-off below the apex: uniaxial tension returns to sigma_1 = sigma_t along the
+    // cut-off's own (associated) flow, D e_1: sigma_2 and sigma_3 move by lambda/(lambda + 2G).
+    const Real t = 2e3;
+    const MohrCoulombReturn cut(c, 30, psi, t, K, G);
+    CHECK(cut.apex() == t);
+    Vec3 uniaxial(3 * t, 0, 0);
+    const auto o = cut.apply(uniaxial);
+    CHECK(o.active == 1 << 3);
+    CHECK(uniaxial[0] == Approx(t).epsilon(1e-14));
+    const Real lame = K - 2 * G / 3;
+    CHECK(uniaxial[1] == Approx(-lame / (lame + 2 * G) * 2 * t).epsilon(1e-12));
+    CHECK(uniaxial[2] == uniaxial[1]);
+    // Hydrostatic tension beyond the cut-off: to (sigma_t, sigma_t, sigma_t).
+    Vec3 pulled = Vec3::Constant(5 * t);
+    cut.apply(pulled);
+    for (int a = 0; a < 3; ++a)
+      CHECK(pulled[a] == Approx(t).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("mohr_coulomb: particles return the same, in any frame, and keep their state",
+          "[materials][plasticity]") {
+  for (const Real psi : {0.0, 25.0}) {
+    const ConstitutiveModel m(mohr_coulomb(10e3, 25, psi));
+    const MohrCoulomb& mc = *m.as<MohrCoulomb>();
+    CHECK(m.info().writes_pressure);
+    CHECK(m.state_size() == 1);
+    // The in-plane pair at several angles, sigma_zz major, intermediate and minor.
+    for (const Real angle : {0.0, 0.3, 1.2, -0.7})
+      for (const Real zz : {20e3, -60e3, -300e3}) {
+        INFO("psi " << psi << ", angle " << angle << ", zz " << zz);
+        OneParticle q = at_stress(m, 40e3, -250e3, angle, zz);
+        Vec3 expected = sorted_principal(m, q);
+        const auto o = mc.surface().apply(expected);
+        REQUIRE(o.plastic);
+        mc.update(q.view(), 0);
+        const Vec3 got = sorted_principal(m, q);
+        // The rotation to and from the principal frame rounds at 1e-16 of the stresses.
+        for (int a = 0; a < 3; ++a)
+          CHECK(got[a] == Approx(expected[a]).margin(1e-10 * 300e3));
+        CHECK(q.plastic > 0);
+        if (psi == 0 && o.active == 1) CHECK(q.shift == Approx(0).margin(1e-10 * 300e3));
+        // Idempotent through the particle's arrays too.
+        const OneParticle once = q;
+        mc.update(q.view(), 0);
+        CHECK(std::equal(q.tau, q.tau + 4, once.tau));
+        CHECK(q.shift == once.shift);
+        CHECK(q.plastic == once.plastic);
+      }
+  }
+  // psi above phi is refused, by name.
+  REQUIRE_THROWS_WITH(
+      ConstitutiveModel(mohr_coulomb(10e3, 20, 30)),
+      Catch::Contains("material 'm': dilatancy_angle 30") && Catch::Contains("friction_angle 20"));
+}
+
+TEST_CASE("mohr_coulomb: a plane-strain biaxial test reaches the closed-form limit",
+          "[materials][plasticity]") {
+  // Isochoric plane-strain shearing (d eps_xx = -d eps_yy = e, d eps_zz = 0) from 110 kPa of
+  // in-plane confinement and sigma_zz = -105 kPa (inside Tresca's 2c = 20 kPa too). At the
+  // limit sigma_zz is the intermediate stress (plane strain with b_2 = 0 keeps it so) and the
+  // in-plane pair
+  // lies on the Mohr-Coulomb line: (s1 - s3)/2 = c cos phi - (s1 + s3)/2 sin phi. With psi = 0
+  // the flow is deviatoric in the plane and (s1 + s3)/2 stays at -110 kPa; with psi = phi the
+  // soil dilates against the isochoric constraint and the confinement grows.
+  constexpr Real c = 10e3;
+  for (const Real phi : {0.0, 30.0})
+    for (const Real psi : {0.0, phi}) {
+      const ConstitutiveModel m(mohr_coulomb(c, phi, psi));
+      const MohrCoulomb& mc = *m.as<MohrCoulomb>();
+      const Real shear = m.shear_modulus();
+      OneParticle q = at_stress(m, -110e3, -110e3, 0, -105e3);
+      for (int step = 0; step < 3000; ++step) {
+        const Real e = 2e-5;  // 2 G e = 0.5 kPa of deviator a step
+        q.tau[0] += 2 * shear * e;
+        q.tau[1] -= 2 * shear * e;
+        mc.update(q.view(), 0);
+      }
+      INFO("phi " << phi << ", psi " << psi);
+      const StressUpdate<2> s = q.view();
+      const Real p = s.pressure(0, m.elastic());
+      const Real s1 = q.tau[0] - p, s3 = q.tau[1] - p, zz = q.tau[3] - p;
+      REQUIRE(q.tau[2] == 0);  // no in-plane shear: xx and yy are principal
+      const Real radius = 0.5 * (s1 - s3), centre = 0.5 * (s1 + s3);
+      const Real sin_phi = std::sin(phi * M_PI / 180), cos_phi = std::cos(phi * M_PI / 180);
+      // The return puts the pair on the plane to round-off: 1e-10 of the stresses.
+      CHECK(radius == Approx(c * cos_phi - centre * sin_phi).margin(1e-10 * 300e3));
+      CHECK(zz < s1);
+      CHECK(zz > s3);
+      if (psi == 0) {
+        CHECK(centre == Approx(-110e3).epsilon(1e-10));
+      } else if (phi > 0) {
+        CHECK(centre < -120e3);  // dilatancy against the constraint: more confinement
+      }
+      if (phi == 0) CHECK(radius == Approx(c).epsilon(1e-10));  // Tresca: (s1 - s3)/2 = c
+    }
 }

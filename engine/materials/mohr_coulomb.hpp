@@ -1,0 +1,323 @@
+// Model `mohr_coulomb`: elastic-perfectly-plastic Mohr-Coulomb with a tension cut-off and
+// non-associated flow (dilatancy angle psi), returned in principal stress space. Tension
+// positive, sigma_1 >= sigma_2 >= sigma_3 (plane strain: sigma_zz is one of the three):
+//   Mohr-Coulomb  f = k sigma_1 - sigma_3 - sigma_c,  k = (1 + sin phi) / (1 - sin phi),
+//                                                     sigma_c = 2 c cos phi / (1 - sin phi)
+//   potential     g = m sigma_1 - sigma_3,            m = (1 + sin psi) / (1 - sin psi)
+//   cut-off       sigma_a <= sigma_t (a = 1, 2, 3), associated (Rankine).
+// The return is that of Clausen, Damkilde & Andersen (Computers & Structures 85, 2007) for
+// linear criteria in principal space, found by its active set: sigma = sigma_trial
+// - D sum_j dlambda_j b_j over the active planes j, with D the isotropic stiffness in principal
+// space and b_j their flow vectors, dlambda_j >= 0 and every plane satisfied. The planes are the
+// sextant's Mohr-Coulomb plane, the two it meets at its edges (sigma_1 = sigma_2 and sigma_2 =
+// sigma_3, which keep the order) and the three cut-offs; the sets are tried one plane, then two
+// (an edge, or a plane and a cut-off), then three (the apex, a corner): the plane, line and
+// point returns of Clausen et al. Where no set is admissible — a trial beyond the apex, whose
+// cone of flows the sextant's three planes do not span (all six Mohr-Coulomb planes meet
+// there) — the stress goes to the apex (min(sigma_t, c cot phi) on all three), as de Souza
+// Neto, Peric & Owen's (2008, 8.2) apex return does. The principal directions stay (isotropy). The
+// accumulated plastic shear strain grows by sqrt(2 e:e), e the deviator of the plastic strain
+// increment (drucker_prager's measure: (sqrt(J2_trial) - sqrt(J2)) / G for a deviatoric return).
+#pragma once
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include "engine/core/error.hpp"
+#include "engine/materials/linear_elastic.hpp"
+#include "engine/materials/plastic_keys.hpp"
+#include "engine/particles/role.hpp"
+
+namespace iksph {
+
+inline constexpr KeySpec kMohrCoulombKeys[] = {
+    kElasticKeys[0],
+    kElasticKeys[1],
+    kPlasticStrengthKeys[0],
+    kPlasticStrengthKeys[1],
+    {.table = "materials",
+     .name = "dilatancy_angle",
+     .kind = KeyKind::number,
+     .fallback = "0.0",
+     .unit = "degree",
+     .help = "psi, at most phi (psi = phi: associated flow)",
+     .lower = at_least(0),
+     .upper = below(90)},
+    {.table = "materials",
+     .name = "tensile_strength",
+     .kind = KeyKind::number,
+     .fallback = kOptional,
+     .unit = "Pa",
+     .help = "tension cut-off sigma_t on every principal stress",
+     .lower = at_least(0),
+     .default_note = "none (the Mohr-Coulomb surface alone, apex at c cot phi)"},
+};
+
+// The return in principal space, apart from the particles: what the element tests check.
+class MohrCoulombReturn {
+ public:
+  using Vec3 = Eigen::Matrix<Real, 3, 1>;
+  static constexpr Real kNoCutOff = std::numeric_limits<Real>::infinity();
+
+  MohrCoulombReturn(Real cohesion, Real friction_deg, Real dilatancy_deg, Real tensile_strength,
+                    Real bulk, Real shear) {
+    const Real sin_phi = std::sin(friction_deg * std::numbers::pi / 180);
+    const Real sin_psi = std::sin(dilatancy_deg * std::numbers::pi / 180);
+    k_ = (1 + sin_phi) / (1 - sin_phi);
+    const Real m = (1 + sin_psi) / (1 - sin_psi);
+    sigma_c_ = 2 * cohesion * std::sqrt(1 - sin_phi * sin_phi) / (1 - sin_phi);
+    planes_[0] = {Vec3(k_, 0, -1), Vec3(m, 0, -1), sigma_c_};  // the sextant's plane
+    planes_[1] = {Vec3(0, k_, -1), Vec3(0, m, -1), sigma_c_};  // beyond sigma_1 = sigma_2
+    planes_[2] = {Vec3(k_, -1, 0), Vec3(m, -1, 0), sigma_c_};  // beyond sigma_2 = sigma_3
+    count_ = 3;
+    apex_ = sin_phi > 0 ? cohesion * std::sqrt(1 - sin_phi * sin_phi) / sin_phi : kNoCutOff;
+    if (tensile_strength < kNoCutOff) {
+      apex_ = std::min(apex_, tensile_strength);
+      for (int a = 0; a < 3; ++a)
+        planes_[3 + a] = {Vec3::Unit(a), Vec3::Unit(a), tensile_strength};
+      count_ = 6;
+    }
+    const Real lame = bulk - Real(2) / 3 * shear;
+    stiffness_ = lame * Mat3::Ones() + 2 * shear * Mat3::Identity();
+    compliance_ = stiffness_.inverse();
+    strength_scale_ = std::max({sigma_c_, tensile_strength < kNoCutOff ? tensile_strength : 0,
+                                std::numeric_limits<Real>::min()});
+    prepare_active_sets();
+  }
+
+  Real k() const { return k_; }
+  // The hydrostatic corner of the admissible region: c cot phi, or sigma_t below it; none
+  // (infinite) for phi = 0 without a cut-off.
+  Real apex() const { return apex_; }
+  Real sigma_c() const { return sigma_c_; }
+  int plane_count() const { return count_; }
+  // n . sigma - limit of plane j: positive outside.
+  Real violation(int j, const Vec3& sigma) const {
+    return planes_[j].normal.dot(sigma) - planes_[j].limit;
+  }
+  // The largest violation over the planes, relative to the stress's and strength's size.
+  Real worst_violation(const Vec3& sigma) const {
+    Real worst = -std::numeric_limits<Real>::infinity();
+    for (int j = 0; j < count_; ++j)
+      worst = std::max(worst, violation(j, sigma));
+    return worst / scale_of(sigma);
+  }
+
+  struct Outcome {
+    bool plastic = false;
+    Vec3 plastic_strain = Vec3::Zero();  // D^-1 (sigma_trial - sigma)
+    int active = 0;                      // bit j: plane j active
+    bool to_apex = false;                // no admissible set: at the apex
+  };
+
+  // Returns sorted principal stresses (sigma_1 >= sigma_2 >= sigma_3) to the surface in place.
+  Outcome apply(Vec3& sigma) const {
+    const Real scale = scale_of(sigma);
+    // On or inside every plane to round-off: elastic, unchanged (a returned state recomputes
+    // to a few ulp of its surface and is not returned again).
+    if (worst_violation(sigma) <= kInsideTolerance) return {};
+    std::array<Real, 6> violations{};
+    for (int j = 0; j < count_; ++j)
+      violations[j] = violation(j, sigma);
+    for (int k = 0; k < set_count_; ++k)
+      if (Vec3 returned; try_active_set(sets_[k], sigma, violations, scale, returned)) {
+        Outcome o{true, compliance_ * (sigma - returned), sets_[k].mask, false};
+        sigma = returned;
+        return o;
+      }
+    if (apex_ < kNoCutOff) {
+      const Vec3 returned = Vec3::Constant(apex_);
+      Outcome o{true, compliance_ * (sigma - returned), 0, true};
+      sigma = returned;
+      return o;
+    }
+    throw InternalError("mohr_coulomb: no active set returns the principal stresses (" +
+                        std::to_string(sigma[0]) + ", " + std::to_string(sigma[1]) + ", " +
+                        std::to_string(sigma[2]) + ") Pa to the surface");
+  }
+
+ private:
+  struct Plane {
+    Vec3 normal, flow;
+    Real limit = 0;
+  };
+  // A set of planes taken as active, with the inverse of its matrix a_i . D b_j (a property of
+  // the material, worked out once).
+  struct ActiveSet {
+    int mask = 0, size = 0;
+    std::array<int, 3> plane{};
+    Mat3 inverse = Mat3::Zero();
+  };
+  static constexpr Real kInsideTolerance = 1e-12;  // of the stress's size: round-off
+  static constexpr Real kAcceptTolerance = 1e-11;  // the other planes after a return
+
+  // The sets a return may end on, one plane first, then two, then three; the singular ones
+  // (the three Mohr-Coulomb planes at phi = 0) left out.
+  void prepare_active_sets() {
+    for (int size = 1; size <= 3; ++size)
+      for (int mask = 1; mask < (1 << count_); ++mask) {
+        if (std::popcount(static_cast<unsigned>(mask)) != size || !meaningful(mask)) continue;
+        ActiveSet set{mask, size};
+        for (int j = 0, n = 0; j < count_; ++j)
+          if (mask & (1 << j)) set.plane[n++] = j;
+        Mat3 a = Mat3::Identity();
+        for (int r = 0; r < size; ++r)
+          for (int c = 0; c < size; ++c)
+            a(r, c) = planes_[set.plane[r]].normal.dot(stiffness_ * planes_[set.plane[c]].flow);
+        const Eigen::FullPivLU<Mat3> lu(a);
+        if (!lu.isInvertible()) continue;
+        set.inverse = lu.inverse();
+        sets_[set_count_++] = set;
+      }
+  }
+
+  Real scale_of(const Vec3& sigma) const {
+    return std::max(sigma.cwiseAbs().maxCoeff(), strength_scale_);
+  }
+
+  // The planes of `set` all active: sigma = trial - D sum dlambda_j b_j with n_i . sigma =
+  // limit_i. Accepted when every dlambda_j >= 0 and no plane is violated.
+  bool try_active_set(const ActiveSet& set, const Vec3& trial,
+                      const std::array<Real, 6>& violations, Real scale, Vec3& returned) const {
+    Vec3 rhs = Vec3::Zero();
+    for (int r = 0; r < set.size; ++r)
+      rhs[r] = violations[set.plane[r]];
+    const Vec3 dlambda = set.inverse * rhs;
+    Vec3 flow = Vec3::Zero();
+    for (int r = 0; r < set.size; ++r) {
+      if (dlambda[r] < 0) return false;
+      flow += dlambda[r] * planes_[set.plane[r]].flow;
+    }
+    returned = trial - stiffness_ * flow;
+    for (int j = 0; j < count_; ++j)
+      if (!(set.mask & (1 << j)) && violation(j, returned) > kAcceptTolerance * scale) return false;
+    // Still sorted: the planes beyond the edges stand for the sextant's order only together
+    // with the plane they meet, and a set of them alone can land in another sextant.
+    const Real order_tolerance = kAcceptTolerance * scale;
+    return returned[0] >= returned[1] - order_tolerance &&
+           returned[1] >= returned[2] - order_tolerance;
+  }
+
+  // The sets a sorted return can end on: an edge plane (1, 2) only with the sextant's plane
+  // (0); the cut-off of sigma_2 only with that of sigma_1, of sigma_3 only with both.
+  static bool meaningful(int set) {
+    const auto has = [&](int j) { return (set & (1 << j)) != 0; };
+    if ((has(1) || has(2)) && !has(0)) return false;
+    if (has(4) && !has(3)) return false;
+    if (has(5) && !has(4)) return false;
+    return true;
+  }
+
+  std::array<Plane, 6> planes_{};
+  int count_ = 3;
+  std::array<ActiveSet, 41> sets_{};  // at most C(6,1) + C(6,2) + C(6,3) sets
+  int set_count_ = 0;
+  Real k_ = 1, sigma_c_ = 0, strength_scale_ = 0, apex_ = kNoCutOff;
+  Mat3 stiffness_, compliance_;
+};
+
+class MohrCoulomb {
+ public:
+  using Vec3 = MohrCoulombReturn::Vec3;
+  static constexpr ModelInfo info{
+      .name = "mohr_coulomb",
+      .help =
+          "elastic-perfectly-plastic Mohr-Coulomb with a tension cut-off and dilatancy psi, "
+          "returned in principal space (apex and edges included); writes "
+          "`plastic_shear_strain`",
+      .keys = kMohrCoulombKeys,
+      .fields = {},
+      .state = kPlasticShearStrain,
+      .writes_pressure = true,
+      .phase = Phase::plasticity,
+  };
+
+  explicit MohrCoulomb(const Material& m)
+      : elastic_(linear_elastic_response(m)), return_(surface_of(m, elastic_)) {}
+  ElasticResponse elastic() const { return elastic_; }
+  const MohrCoulombReturn& surface() const { return return_; }
+
+  template <int D>
+  void update(const StressUpdate<D>& s, Index i) const {
+    if (s.role[i] != role_of(Role::solid) && s.role[i] != role_of(Role::wall)) return;
+    const Real p = s.pressure(i, elastic_);
+    const Mat3 sigma = s.deviator(i) - p * Mat3::Identity();
+    Vec3 principal = principal_values<D>(sigma);
+    // Sorted, largest (most tensile) first; order[k] is the direction of sorted value k.
+    std::array<int, 3> order{0, 1, 2};
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return principal[a] > principal[b]; });
+    Vec3 sorted(principal[order[0]], principal[order[1]], principal[order[2]]);
+    const MohrCoulombReturn::Outcome o = return_.apply(sorted);
+    if (!o.plastic) return;
+    Mat3 frame;  // columns: the principal directions, found only for a particle that yields
+    principal_stresses<D>(sigma, frame);
+    for (int k = 0; k < 3; ++k)
+      principal[order[k]] = sorted[k];
+    const Mat3 returned = frame * principal.asDiagonal() * frame.transpose();
+    const Real mean = returned.trace() / 3;
+    Real tau[StressUpdate<D>::ND];
+    store_deviatoric<D>(returned - mean * Mat3::Identity(), tau);
+    for (int k = 0; k < StressUpdate<D>::ND; ++k)
+      s.deviatoric_stress[k][i] = tau[k];
+    s.pressure_shift[i] += -mean - p;
+    const Vec3 e = o.plastic_strain - Vec3::Constant(o.plastic_strain.sum() / 3);
+    s.model_state[0][i] += std::sqrt(2 * e.squaredNorm());
+  }
+
+  // Principal stresses and directions: in plane strain the in-plane pair in closed form (the
+  // accuracy the surface test asks for) and sigma_zz; in 3D by Eigen's iterative solver.
+  // principal_values gives the same values, in the same order, without the directions.
+  template <int D>
+  static Vec3 principal_values(const Mat3& sigma) {
+    if constexpr (D == 2) {
+      const Real centre = Real(0.5) * (sigma(0, 0) + sigma(1, 1));
+      const Real radius = std::hypot(Real(0.5) * (sigma(0, 0) - sigma(1, 1)), sigma(0, 1));
+      return Vec3(centre + radius, centre - radius, sigma(2, 2));
+    } else {
+      Mat3 frame;
+      return principal_stresses<D>(sigma, frame);
+    }
+  }
+  template <int D>
+  static Vec3 principal_stresses(const Mat3& sigma, Mat3& frame) {
+    if constexpr (D == 2) {
+      const Real centre = Real(0.5) * (sigma(0, 0) + sigma(1, 1));
+      const Real half_difference = Real(0.5) * (sigma(0, 0) - sigma(1, 1));
+      const Real radius = std::hypot(half_difference, sigma(0, 1));
+      // The major direction at angle theta: cos 2 theta = half_difference / radius.
+      const Real theta = Real(0.5) * std::atan2(sigma(0, 1), half_difference);
+      const Real c = std::cos(theta), s = std::sin(theta);
+      frame << c, -s, 0, s, c, 0, 0, 0, 1;
+      return Vec3(centre + radius, centre - radius, sigma(2, 2));
+    } else {
+      const Eigen::SelfAdjointEigenSolver<Mat3> eigen(sigma);
+      frame = eigen.eigenvectors();
+      return eigen.eigenvalues();
+    }
+  }
+
+ private:
+  static MohrCoulombReturn surface_of(const Material& m, const ElasticResponse& e) {
+    const Real phi = m.parameter("friction_angle", 0), psi = m.parameter("dilatancy_angle", 0);
+    if (psi > phi)
+      throw InputError("material '" + m.name + "': dilatancy_angle " + std::to_string(psi) +
+                       " exceeds friction_angle " + std::to_string(phi) +
+                       " (a soil dilates at most as much as it rubs)");
+    return MohrCoulombReturn(m.parameter("cohesion"), phi, psi,
+                             m.parameter("tensile_strength", MohrCoulombReturn::kNoCutOff), e.bulk,
+                             e.shear);
+  }
+
+  ElasticResponse elastic_;
+  MohrCoulombReturn return_;
+};
+
+}  // namespace iksph

@@ -9,10 +9,13 @@
 //      to the apex, I1 = k_c / alpha;
 //   2. stress scaling: where sqrt(J2) > k_c - alpha I1 the deviator is scaled by
 //      r = (k_c - alpha I1) / sqrt(J2).
-// The flow is deviatoric at fixed mean stress (no dilatancy, psi = 0): the scaling is then the
-// return map of the potential g = sqrt(J2), not an approximation of it. With psi = 0 a
-// plane-strain limit state has s_zz = 0, where (s1 - s3)/2 = k_c - 3 alpha (s1 + s3)/2: for
-// phi = 30 degrees 0.832 c - 0.480 (s1 + s3)/2, against Mohr-Coulomb's 0.866 c - 0.5 (s1 + s3)/2.
+// With psi = 0 the flow is deviatoric at fixed mean stress: the scaling is then the return map
+// of the potential g = sqrt(J2), not an approximation of it. With psi > 0 the potential is
+// g = alpha_psi I1 + sqrt(J2) (alpha_psi: alpha's fit at psi) and the return is the closed
+// form along D dg/dsigma: dlambda = f / (G + 9 K alpha alpha_psi), sqrt(J2) -= G dlambda,
+// I1 -= 9 K alpha_psi dlambda, to the apex where it would pass the cone's axis. A plane-strain
+// limit state has s_zz = 0, where (s1 - s3)/2 = k_c - 3 alpha (s1 + s3)/2: for phi = 30
+// degrees 0.832 c - 0.480 (s1 + s3)/2, against Mohr-Coulomb's 0.866 c - 0.5 (s1 + s3)/2.
 // The accumulated plastic shear strain gamma_p grows by (sqrt(J2_trial) - sqrt(J2)) / G.
 #pragma once
 
@@ -26,10 +29,8 @@
 namespace iksph {
 
 inline constexpr KeySpec kDruckerPragerKeys[] = {
-    kElasticKeys[0],
-    kElasticKeys[1],
-    kPlasticStrengthKeys[0],
-    kPlasticStrengthKeys[1],
+    kElasticKeys[0],         kElasticKeys[1],         kPlasticStrengthKeys[0],
+    kPlasticStrengthKeys[1], kPlasticStrengthKeys[2],
 };
 
 class DruckerPrager {
@@ -38,7 +39,7 @@ class DruckerPrager {
       .name = "drucker_prager",
       .help =
           "elastic-perfectly-plastic Drucker-Prager (Bui et al. 2008's plane-strain fit), "
-          "tension cracking at the apex, the stress-scaling return, no dilatancy; writes "
+          "tension cracking at the apex, the stress-scaling return, dilatancy psi; writes "
           "`plastic_shear_strain`",
       .keys = kDruckerPragerKeys,
       .fields = {},
@@ -48,14 +49,18 @@ class DruckerPrager {
   };
 
   explicit DruckerPrager(const Material& m) : elastic_(linear_elastic_response(m)) {
-    const Real t = std::tan(m.parameter("friction_angle", 0) * std::numbers::pi / 180);
+    const FrictionAngles angles = friction_angles(m);
+    const Real t = std::tan(angles.friction * std::numbers::pi / 180);
     const Real fit = std::sqrt(9 + 12 * t * t);
     alpha_ = t / fit;
     k_c_ = 3 * m.parameter("cohesion") / fit;
+    const Real t_psi = std::tan(angles.dilatancy * std::numbers::pi / 180);
+    alpha_psi_ = t_psi / std::sqrt(9 + 12 * t_psi * t_psi);
   }
   ElasticResponse elastic() const { return elastic_; }
   Real alpha() const { return alpha_; }
   Real k_c() const { return k_c_; }
+  Real alpha_psi() const { return alpha_psi_; }
 
   template <int D>
   void update(const StressUpdate<D>& s, Index i) const {
@@ -80,6 +85,8 @@ class DruckerPrager {
     // A returned state recomputes to within a few ulp of the surface; it must not be scaled
     // again by 1 - 1e-16 (the return is idempotent).
     if (radius <= capacity + Real(1e-12) * radius) return;
+    // Beyond the apex the mean stress went to it above: no dilatant return from there.
+    if (alpha_psi_ > 0 && capacity > 0) capacity = dilate(s, i, p, radius, capacity);
     const Real scale = capacity / radius;
     for (int k = 0; k < StressUpdate<D>::ND; ++k)
       s.deviatoric_stress[k][i] = scale * tau[k];
@@ -87,8 +94,24 @@ class DruckerPrager {
   }
 
  private:
+  // The dilatant return of sqrt(J2) = radius to the cone: the mean stress moves by
+  // 3 K alpha_psi dlambda (compression), the returned sqrt(J2), or 0 at the apex, is returned.
+  template <int D>
+  Real dilate(const StressUpdate<D>& s, Index i, Real p, Real radius, Real capacity) const {
+    const Real dlambda =
+        (radius - capacity) / (elastic_.shear + 9 * elastic_.bulk * alpha_ * alpha_psi_);
+    Real returned = radius - elastic_.shear * dlambda;
+    Real p_new = p + 3 * elastic_.bulk * alpha_psi_ * dlambda;
+    if (returned < 0) {  // past the axis: to the apex
+      returned = 0;
+      p_new = -k_c_ / (3 * alpha_);
+    }
+    s.pressure_shift[i] += p_new - p;
+    return returned;
+  }
+
   ElasticResponse elastic_;
-  Real alpha_ = 0, k_c_ = 0;
+  Real alpha_ = 0, k_c_ = 0, alpha_psi_ = 0;
 };
 
 }  // namespace iksph

@@ -42,14 +42,7 @@ inline constexpr KeySpec kMohrCoulombKeys[] = {
     kElasticKeys[1],
     kPlasticStrengthKeys[0],
     kPlasticStrengthKeys[1],
-    {.table = "materials",
-     .name = "dilatancy_angle",
-     .kind = KeyKind::number,
-     .fallback = "0.0",
-     .unit = "degree",
-     .help = "psi, at most phi (psi = phi: associated flow)",
-     .lower = at_least(0),
-     .upper = below(90)},
+    kPlasticStrengthKeys[2],
     {.table = "materials",
      .name = "tensile_strength",
      .kind = KeyKind::number,
@@ -306,12 +299,8 @@ class MohrCoulomb {
 
  private:
   static MohrCoulombReturn surface_of(const Material& m, const ElasticResponse& e) {
-    const Real phi = m.parameter("friction_angle", 0), psi = m.parameter("dilatancy_angle", 0);
-    if (psi > phi)
-      throw InputError("material '" + m.name + "': dilatancy_angle " + std::to_string(psi) +
-                       " exceeds friction_angle " + std::to_string(phi) +
-                       " (a soil dilates at most as much as it rubs)");
-    return MohrCoulombReturn(m.parameter("cohesion"), phi, psi,
+    const FrictionAngles angles = friction_angles(m);
+    return MohrCoulombReturn(m.parameter("cohesion"), angles.friction, angles.dilatancy,
                              m.parameter("tensile_strength", MohrCoulombReturn::kNoCutOff), e.bulk,
                              e.shear);
   }

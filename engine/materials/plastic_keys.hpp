@@ -1,8 +1,12 @@
 // The strength keys and the state the plastic models share (drucker_prager, mohr_coulomb):
-// c and phi as the soil's Mohr-Coulomb parameters, which each model fits its surface to, and
-// the accumulated plastic shear strain they write.
+// c, phi and the dilatancy angle psi as the soil's Mohr-Coulomb parameters, which each model
+// fits its surface and potential to, and the accumulated plastic shear strain they write.
 #pragma once
 
+#include <string>
+
+#include "engine/core/error.hpp"
+#include "engine/materials/material.hpp"
 #include "engine/materials/model_info.hpp"
 
 namespace iksph {
@@ -22,7 +26,28 @@ inline constexpr KeySpec kPlasticStrengthKeys[] = {
      .help = "phi",
      .lower = at_least(0),
      .upper = below(90)},
+    {.table = "materials",
+     .name = "dilatancy_angle",
+     .kind = KeyKind::number,
+     .fallback = "0.0",
+     .unit = "degree",
+     .help = "psi, at most phi (psi = phi: associated flow)",
+     .lower = at_least(0),
+     .upper = below(90)},
 };
+
+// phi and psi of a material, psi checked against phi.
+struct FrictionAngles {
+  Real friction = 0, dilatancy = 0;  // degrees
+};
+inline FrictionAngles friction_angles(const Material& m) {
+  const FrictionAngles a{m.parameter("friction_angle", 0), m.parameter("dilatancy_angle", 0)};
+  if (a.dilatancy > a.friction)
+    throw InputError("material '" + m.name + "': dilatancy_angle " + std::to_string(a.dilatancy) +
+                     " exceeds friction_angle " + std::to_string(a.friction) +
+                     " (a soil dilates at most as much as it rubs)");
+  return a;
+}
 
 inline constexpr StateComponent kPlasticShearStrain[] = {{"plastic_shear_strain", "-"}};
 

@@ -161,10 +161,15 @@ TEST_CASE("a pass per model type that updates stress, over the materials that us
 
 namespace {
 
-Material drucker_prager(Real cohesion, Real phi) {
+Material drucker_prager(Real cohesion, Real phi, Real psi = 0) {
   Material m = elastic("drucker_prager");
-  m.set("cohesion", cohesion).set("friction_angle", phi);
+  m.set("cohesion", cohesion).set("friction_angle", phi).set("dilatancy_angle", psi);
   return m;
+}
+
+Real j2_of(const OneParticle& p) {
+  return 0.5 * (p.tau[0] * p.tau[0] + p.tau[1] * p.tau[1] + p.tau[3] * p.tau[3]) +
+         p.tau[2] * p.tau[2];
 }
 
 // f = alpha I1 + sqrt(J2) - k_c of the particle's stress (tension positive).
@@ -191,57 +196,65 @@ TEST_CASE("drucker_prager: Bui et al.'s plane-strain constants", "[materials][pl
 
 TEST_CASE("drucker_prager: the return lands on the surface, once, and leaves elastic states",
           "[materials][plasticity]") {
-  for (const Real phi : {0.0, 20.0, 40.0}) {
-    const ConstitutiveModel m(drucker_prager(10e3, phi));
-    const DruckerPrager& dp = *m.as<DruckerPrager>();
-    const Real bulk = m.bulk_modulus();
-    int outside = 0, apex = 0;
-    // A grid of trial states: mean stress from 200 kPa compression to 100 kPa tension,
-    // deviators of every direction and up to 200 kPa.
-    for (const Real p : {200e3, 50e3, 5e3, -5e3, -100e3})
-      for (const Real dev : {0.0, 2e3, 30e3, 200e3})
-        for (const Real angle : {0.0, 0.7, 2.1}) {
-          INFO("phi " << phi << ", p " << p << ", dev " << dev << ", angle " << angle);
-          OneParticle q;
-          q.density = 2000 * (1 + p / bulk);
-          q.tau[0] = dev * std::cos(angle), q.tau[1] = -0.5 * q.tau[0];
-          q.tau[3] = -q.tau[0] - q.tau[1];
-          q.tau[2] = dev * std::sin(angle);
-          const Real before = yield(dp, m, q);
-          const OneParticle trial = q;
-          dp.update(q.view(), 0);
-          const Real after = yield(dp, m, q);
-          // On or inside the surface, to round-off of the stresses (1e-10 of 200 kPa).
-          CHECK(after <= 1e-10 * 200e3);
-          if (before <= 0) {
-            // Elastic: nothing changes, to the bit.
-            CHECK(std::equal(q.tau, q.tau + 4, trial.tau));
-            CHECK(q.shift == 0);
-            CHECK(q.plastic == 0);
-            continue;
+  for (const Real phi : {0.0, 20.0, 40.0})
+    for (const Real psi : {0.0, phi}) {
+      const ConstitutiveModel m(drucker_prager(10e3, phi, psi));
+      const DruckerPrager& dp = *m.as<DruckerPrager>();
+      const Real bulk = m.bulk_modulus();
+      int outside = 0, apex = 0;
+      // A grid of trial states: mean stress from 200 kPa compression to 100 kPa tension,
+      // deviators of every direction and up to 200 kPa.
+      for (const Real p : {200e3, 50e3, 5e3, -5e3, -100e3})
+        for (const Real dev : {0.0, 2e3, 30e3, 200e3})
+          for (const Real angle : {0.0, 0.7, 2.1}) {
+            INFO("phi " << phi << ", psi " << psi << ", p " << p << ", dev " << dev << ", angle "
+                        << angle);
+            OneParticle q;
+            q.density = 2000 * (1 + p / bulk);
+            q.tau[0] = dev * std::cos(angle), q.tau[1] = -0.5 * q.tau[0];
+            q.tau[3] = -q.tau[0] - q.tau[1];
+            q.tau[2] = dev * std::sin(angle);
+            const Real before = yield(dp, m, q);
+            const OneParticle trial = q;
+            dp.update(q.view(), 0);
+            const Real after = yield(dp, m, q);
+            // On or inside the surface, to round-off of the stresses (1e-10 of 200 kPa).
+            CHECK(after <= 1e-10 * 200e3);
+            if (before <= 0) {
+              // Elastic: nothing changes, to the bit.
+              CHECK(std::equal(q.tau, q.tau + 4, trial.tau));
+              CHECK(q.shift == 0);
+              CHECK(q.plastic == 0);
+              continue;
+            }
+            ++outside;
+            CHECK(std::abs(after) <= 1e-10 * 200e3);
+            CHECK((q.plastic > 0) == (dev > 0));  // the apex's volumetric return is not shear
+            const bool beyond_apex = dp.k_c() + 3 * dp.alpha() * p < 0;
+            apex += beyond_apex;
+            if (beyond_apex) {
+              // Tension cracking: the mean stress at the apex, no deviator left.
+              CHECK(-3 * q.view().pressure(0, m.elastic()) == Approx(dp.k_c() / dp.alpha()));
+              CHECK(q.tau[0] == 0);
+            } else if (psi == 0) {
+              CHECK(q.shift == 0);  // the scaling keeps the mean stress
+            } else if (q.tau[0] != 0 || q.tau[2] != 0) {
+              // The dilatant return moves along D dg/dsigma: the mean stress by 3 K alpha_psi
+              // dlambda, sqrt(J2) by G dlambda (short of the apex).
+              const Real radius_change = std::sqrt(j2_of(trial)) - std::sqrt(j2_of(q));
+              CHECK(q.shift == Approx(3 * bulk * dp.alpha_psi() / m.shear_modulus() * radius_change)
+                                   .epsilon(1e-9));
+            }
+            // Idempotent: a second return changes nothing.
+            const OneParticle once = q;
+            dp.update(q.view(), 0);
+            CHECK(std::equal(q.tau, q.tau + 4, once.tau));
+            CHECK(q.shift == once.shift);
+            CHECK(q.plastic == once.plastic);
           }
-          ++outside;
-          CHECK(std::abs(after) <= 1e-10 * 200e3);
-          CHECK((q.plastic > 0) == (dev > 0));  // the apex's volumetric return is not shear
-          const bool beyond_apex = dp.k_c() + 3 * dp.alpha() * p < 0;
-          apex += beyond_apex;
-          if (beyond_apex) {
-            // Tension cracking: the mean stress at the apex, no deviator left.
-            CHECK(-3 * q.view().pressure(0, m.elastic()) == Approx(dp.k_c() / dp.alpha()));
-            CHECK(q.tau[0] == 0);
-          } else {
-            CHECK(q.shift == 0);  // the scaling keeps the mean stress
-          }
-          // Idempotent: a second return changes nothing.
-          const OneParticle once = q;
-          dp.update(q.view(), 0);
-          CHECK(std::equal(q.tau, q.tau + 4, once.tau));
-          CHECK(q.shift == once.shift);
-          CHECK(q.plastic == once.plastic);
-        }
-    CHECK(outside > 10);  // the grid reaches beyond the surface
-    if (phi > 0) CHECK(apex >= 3);
-  }
+      CHECK(outside > 10);  // the grid reaches beyond the surface
+      if (phi > 0) CHECK(apex >= 3);
+    }
 }
 
 TEST_CASE("drucker_prager: a plane-strain biaxial test reaches the closed-form limit",
@@ -251,28 +264,42 @@ TEST_CASE("drucker_prager: a plane-strain biaxial test reaches the closed-form l
   // small elastic increments each followed by the return. With no dilatancy the mean stress
   // stays, each plastic return scales s_zz by r < 1 (about 0.991 a step at phi = 30) so that
   // it vanishes, and the limit is (s1 - s3)/2 = k_c - 3 alpha (s1 + s3)/2, (s1 + s3)/2 = -p.
-  for (const Real phi : {0.0, 30.0}) {
-    const ConstitutiveModel m(drucker_prager(10e3, phi));
-    const DruckerPrager& dp = *m.as<DruckerPrager>();
-    const Real p = 100e3, shear = m.shear_modulus();
-    OneParticle q;
-    q.density = 2000 * (1 + p / m.bulk_modulus());
-    q.tau[0] = q.tau[1] = -10e3, q.tau[3] = 20e3;
-    for (int step = 0; step < 4000; ++step) {
-      const Real e = 2e-5;  // 2 G e = 0.5 kPa of deviator a step
-      q.tau[0] += 2 * shear * e;
-      q.tau[1] -= 2 * shear * e;
-      dp.update(q.view(), 0);
+  for (const Real phi : {0.0, 30.0})
+    for (const Real psi : {0.0, phi}) {
+      const ConstitutiveModel m(drucker_prager(10e3, phi, psi));
+      const DruckerPrager& dp = *m.as<DruckerPrager>();
+      const Real p = 100e3, shear = m.shear_modulus();
+      OneParticle q;
+      q.density = 2000 * (1 + p / m.bulk_modulus());
+      q.tau[0] = q.tau[1] = -10e3, q.tau[3] = 20e3;
+      for (int step = 0; step < 4000; ++step) {
+        const Real e = 2e-5;  // 2 G e = 0.5 kPa of deviator a step
+        q.tau[0] += 2 * shear * e;
+        q.tau[1] -= 2 * shear * e;
+        dp.update(q.view(), 0);
+      }
+      const Real radius = 0.5 * (q.tau[0] - q.tau[1]);  // (s1 - s3)/2 in the plane
+      // The mean stress with the shift the dilatant returns wrote: (s1 + s3)/2 = -p_now once
+      // s_zz = 0; with psi = 0 it stays at -p.
+      const Real p_now = q.view().pressure(0, m.elastic());
+      const Real limit = dp.k_c() + 3 * dp.alpha() * p_now;
+      INFO("phi " << phi << ", psi " << psi);
+      // Every state after a return is on the surface, to round-off of the stresses.
+      CHECK(std::abs(yield(dp, m, q)) <= 1e-10 * limit);
+      if (psi > 0) {
+        // Dilatancy against the constraint confines: the limit climbs with the mean stress,
+        // so the per-step return shrinks s_zz more slowly (here to 0.25 % of its start).
+        CHECK(p_now > 1.05 * p);
+        CHECK(std::abs(q.tau[3]) < 0.01 * 20e3);
+        continue;
+      }
+      CHECK(p_now == Approx(p).epsilon(1e-12));
+      // After some 3900 plastic returns s_zz is below 1e-14 of its start, and the return puts
+      // sqrt(J2) on the surface to round-off: 1e-10 leaves room for the round-off only.
+      CHECK(radius == Approx(limit).epsilon(1e-10));
+      CHECK(std::abs(q.tau[3]) < 1e-10 * limit);
+      if (phi == 0) CHECK(radius == Approx(10e3).epsilon(1e-10));  // Tresca: (s1 - s3)/2 = c
     }
-    const Real radius = 0.5 * (q.tau[0] - q.tau[1]);  // (s1 - s3)/2 in the plane
-    const Real limit = dp.k_c() + 3 * dp.alpha() * p;
-    INFO("phi " << phi);
-    // After some 3900 plastic returns s_zz is below 1e-14 of its start, and the return puts
-    // sqrt(J2) on the surface to round-off: 1e-10 leaves room for the round-off only.
-    CHECK(radius == Approx(limit).epsilon(1e-10));
-    CHECK(std::abs(q.tau[3]) < 1e-10 * limit);
-    if (phi == 0) CHECK(radius == Approx(10e3).epsilon(1e-10));  // Tresca: (s1 - s3)/2 = c
-  }
 }
 
 namespace {

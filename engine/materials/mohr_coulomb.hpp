@@ -111,11 +111,17 @@ class MohrCoulombReturn {
   };
 
   // Returns sorted principal stresses (sigma_1 >= sigma_2 >= sigma_3) to the surface in place.
+  // Whether sorted principal stresses lie on or inside every plane to round-off: elastic,
+  // unchanged (a returned state recomputes to a few ulp of its surface and is not returned
+  // again). Sorted, only the sextant's plane and sigma_1's cut-off can be the worst.
+  bool inside(const Vec3& sorted) const {
+    const Real tolerance = kInsideTolerance * scale_of(sorted);
+    return violation(0, sorted) <= tolerance && (count_ == 3 || violation(3, sorted) <= tolerance);
+  }
+
   Outcome apply(Vec3& sigma) const {
     const Real scale = scale_of(sigma);
-    // On or inside every plane to round-off: elastic, unchanged (a returned state recomputes
-    // to a few ulp of its surface and is not returned again).
-    if (worst_violation(sigma) <= kInsideTolerance) return {};
+    if (inside(sigma)) return {};
     std::array<Real, 6> violations{};
     for (int j = 0; j < count_; ++j)
       violations[j] = violation(j, sigma);
@@ -243,6 +249,12 @@ class MohrCoulomb {
     const Real p = s.pressure(i, elastic_);
     const Mat3 sigma = s.deviator(i) - p * Mat3::Identity();
     Vec3 principal = principal_values<D>(sigma);
+    // Most particles are inside: that test first, on the values sorted by three swaps.
+    Vec3 fast = principal;
+    if (fast[0] < fast[1]) std::swap(fast[0], fast[1]);
+    if (fast[1] < fast[2]) std::swap(fast[1], fast[2]);
+    if (fast[0] < fast[1]) std::swap(fast[0], fast[1]);
+    if (return_.inside(fast)) return;
     // Sorted, largest (most tensile) first; order[k] is the direction of sorted value k.
     std::array<int, 3> order{0, 1, 2};
     std::sort(order.begin(), order.end(),
@@ -272,7 +284,10 @@ class MohrCoulomb {
   static Vec3 principal_values(const Mat3& sigma) {
     if constexpr (D == 2) {
       const Real centre = Real(0.5) * (sigma(0, 0) + sigma(1, 1));
-      const Real radius = std::hypot(Real(0.5) * (sigma(0, 0) - sigma(1, 1)), sigma(0, 1));
+      const Real half_difference = Real(0.5) * (sigma(0, 0) - sigma(1, 1));
+      // Not std::hypot: its care for overflow costs more than the rest of the check, and
+      // stresses are far from overflowing a square.
+      const Real radius = std::sqrt(half_difference * half_difference + sigma(0, 1) * sigma(0, 1));
       return Vec3(centre + radius, centre - radius, sigma(2, 2));
     } else {
       Mat3 frame;
@@ -284,7 +299,7 @@ class MohrCoulomb {
     if constexpr (D == 2) {
       const Real centre = Real(0.5) * (sigma(0, 0) + sigma(1, 1));
       const Real half_difference = Real(0.5) * (sigma(0, 0) - sigma(1, 1));
-      const Real radius = std::hypot(half_difference, sigma(0, 1));
+      const Real radius = std::sqrt(half_difference * half_difference + sigma(0, 1) * sigma(0, 1));
       // The major direction at angle theta: cos 2 theta = half_difference / radius.
       const Real theta = Real(0.5) * std::atan2(sigma(0, 1), half_difference);
       const Real c = std::cos(theta), s = std::sin(theta);

@@ -110,7 +110,6 @@ class MohrCoulombReturn {
     bool to_apex = false;                // no admissible set: at the apex
   };
 
-  // Returns sorted principal stresses (sigma_1 >= sigma_2 >= sigma_3) to the surface in place.
   // Whether sorted principal stresses lie on or inside every plane to round-off: elastic,
   // unchanged (a returned state recomputes to a few ulp of its surface and is not returned
   // again). Sorted, only the sextant's plane and sigma_1's cut-off can be the worst.
@@ -119,6 +118,7 @@ class MohrCoulombReturn {
     return violation(0, sorted) <= tolerance && (count_ == 3 || violation(3, sorted) <= tolerance);
   }
 
+  // Returns sorted principal stresses (sigma_1 >= sigma_2 >= sigma_3) to the surface in place.
   Outcome apply(Vec3& sigma) const {
     const Real scale = scale_of(sigma);
     if (inside(sigma)) return {};

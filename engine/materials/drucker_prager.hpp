@@ -51,16 +51,16 @@ class DruckerPrager {
   explicit DruckerPrager(const Material& m) : elastic_(linear_elastic_response(m)) {
     const FrictionAngles angles = friction_angles(m);
     const Real t = std::tan(angles.friction * std::numbers::pi / 180);
-    const Real fit = std::sqrt(9 + 12 * t * t);
-    alpha_ = t / fit;
-    k_c_ = 3 * m.parameter("cohesion") / fit;
-    const Real t_psi = std::tan(angles.dilatancy * std::numbers::pi / 180);
-    alpha_psi_ = t_psi / std::sqrt(9 + 12 * t_psi * t_psi);
+    alpha_ = fitted_alpha(angles.friction);
+    k_c_ = 3 * m.parameter("cohesion") / std::sqrt(9 + 12 * t * t);
+    alpha_psi_ = fitted_alpha(angles.dilatancy);
   }
   ElasticResponse elastic() const { return elastic_; }
   Real alpha() const { return alpha_; }
   Real k_c() const { return k_c_; }
   Real alpha_psi() const { return alpha_psi_; }
+  // The cone's apex as a pressure, I1 = k_c / alpha (tension).
+  Real apex_pressure() const { return -k_c_ / (3 * alpha_); }
 
   template <int D>
   void update(const StressUpdate<D>& s, Index i) const {
@@ -68,9 +68,8 @@ class DruckerPrager {
     Real p = s.pressure(i, elastic_);
     Real capacity = k_c_ + alpha_ * 3 * p;  // k_c - alpha I1, I1 = -3 p
     if (capacity < 0) {                     // beyond the apex: the mean stress to the apex
-      const Real apex = -k_c_ / (3 * alpha_);
-      s.pressure_shift[i] += apex - p;
-      p = apex;
+      s.pressure_shift[i] += apex_pressure() - p;
+      p = apex_pressure();
       capacity = 0;
     }
     Real tau[StressUpdate<D>::ND];
@@ -104,10 +103,16 @@ class DruckerPrager {
     Real p_new = p + 3 * elastic_.bulk * alpha_psi_ * dlambda;
     if (returned < 0) {  // past the axis: to the apex
       returned = 0;
-      p_new = -k_c_ / (3 * alpha_);
+      p_new = apex_pressure();
     }
     s.pressure_shift[i] += p_new - p;
     return returned;
+  }
+
+  // Bui et al.'s plane-strain fit of an angle: tan / sqrt(9 + 12 tan^2).
+  static Real fitted_alpha(Real degrees) {
+    const Real t = std::tan(degrees * std::numbers::pi / 180);
+    return t / std::sqrt(9 + 12 * t * t);
   }
 
   ElasticResponse elastic_;

@@ -63,14 +63,15 @@ class MohrCoulombReturn {
                     Real bulk, Real shear) {
     const Real sin_phi = std::sin(friction_deg * std::numbers::pi / 180);
     const Real sin_psi = std::sin(dilatancy_deg * std::numbers::pi / 180);
+    const Real cos_phi = std::sqrt(1 - sin_phi * sin_phi);
     k_ = (1 + sin_phi) / (1 - sin_phi);
     const Real m = (1 + sin_psi) / (1 - sin_psi);
-    sigma_c_ = 2 * cohesion * std::sqrt(1 - sin_phi * sin_phi) / (1 - sin_phi);
+    sigma_c_ = 2 * cohesion * cos_phi / (1 - sin_phi);
     planes_[0] = {Vec3(k_, 0, -1), Vec3(m, 0, -1), sigma_c_};  // the sextant's plane
     planes_[1] = {Vec3(0, k_, -1), Vec3(0, m, -1), sigma_c_};  // beyond sigma_1 = sigma_2
     planes_[2] = {Vec3(k_, -1, 0), Vec3(m, -1, 0), sigma_c_};  // beyond sigma_2 = sigma_3
     count_ = 3;
-    apex_ = sin_phi > 0 ? cohesion * std::sqrt(1 - sin_phi * sin_phi) / sin_phi : kNoCutOff;
+    apex_ = sin_phi > 0 ? cohesion * cos_phi / sin_phi : kNoCutOff;
     if (tensile_strength < kNoCutOff) {
       apex_ = std::min(apex_, tensile_strength);
       for (int a = 0; a < 3; ++a)
@@ -248,22 +249,24 @@ class MohrCoulomb {
     if (s.role[i] != role_of(Role::solid) && s.role[i] != role_of(Role::wall)) return;
     const Real p = s.pressure(i, elastic_);
     const Mat3 sigma = s.deviator(i) - p * Mat3::Identity();
-    Vec3 principal = principal_values<D>(sigma);
-    // Most particles are inside: that test first, on the values sorted by three swaps.
-    Vec3 fast = principal;
-    if (fast[0] < fast[1]) std::swap(fast[0], fast[1]);
-    if (fast[1] < fast[2]) std::swap(fast[1], fast[2]);
-    if (fast[0] < fast[1]) std::swap(fast[0], fast[1]);
-    if (return_.inside(fast)) return;
-    // Sorted, largest (most tensile) first; order[k] is the direction of sorted value k.
+    Mat3 frame;  // columns: the principal directions (in 2D found only for a particle that yields)
+    Vec3 principal_trial;
+    if constexpr (D == 2)
+      principal_trial = principal_values<D>(sigma);
+    else
+      principal_trial = principal_stresses<D>(sigma, frame);
+    // Sorted, largest (most tensile) first, by three swaps; order[k] is the direction of sorted
+    // value k. Most particles are inside: that test first.
     std::array<int, 3> order{0, 1, 2};
-    std::sort(order.begin(), order.end(),
-              [&](int a, int b) { return principal[a] > principal[b]; });
-    Vec3 sorted(principal[order[0]], principal[order[1]], principal[order[2]]);
-    const MohrCoulombReturn::Outcome o = return_.apply(sorted);
-    if (!o.plastic) return;
-    Mat3 frame;  // columns: the principal directions, found only for a particle that yields
-    principal_stresses<D>(sigma, frame);
+    const auto sort_pair = [&](int a, int b) {
+      if (principal_trial[order[a]] < principal_trial[order[b]]) std::swap(order[a], order[b]);
+    };
+    sort_pair(0, 1), sort_pair(1, 2), sort_pair(0, 1);
+    Vec3 sorted(principal_trial[order[0]], principal_trial[order[1]], principal_trial[order[2]]);
+    if (return_.inside(sorted)) return;
+    const MohrCoulombReturn::Outcome o = return_.apply(sorted);  // plastic: it was outside
+    if constexpr (D == 2) frame = in_plane_frame(sigma);
+    Vec3 principal;
     for (int k = 0; k < 3; ++k)
       principal[order[k]] = sorted[k];
     const Mat3 returned = frame * principal.asDiagonal() * frame.transpose();
@@ -297,19 +300,23 @@ class MohrCoulomb {
   template <int D>
   static Vec3 principal_stresses(const Mat3& sigma, Mat3& frame) {
     if constexpr (D == 2) {
-      const Real centre = Real(0.5) * (sigma(0, 0) + sigma(1, 1));
-      const Real half_difference = Real(0.5) * (sigma(0, 0) - sigma(1, 1));
-      const Real radius = std::sqrt(half_difference * half_difference + sigma(0, 1) * sigma(0, 1));
-      // The major direction at angle theta: cos 2 theta = half_difference / radius.
-      const Real theta = Real(0.5) * std::atan2(sigma(0, 1), half_difference);
-      const Real c = std::cos(theta), s = std::sin(theta);
-      frame << c, -s, 0, s, c, 0, 0, 0, 1;
-      return Vec3(centre + radius, centre - radius, sigma(2, 2));
+      frame = in_plane_frame(sigma);
+      return principal_values<D>(sigma);
     } else {
       const Eigen::SelfAdjointEigenSolver<Mat3> eigen(sigma);
       frame = eigen.eigenvectors();
       return eigen.eigenvalues();
     }
+  }
+
+  // Plane strain: the major in-plane direction at angle theta, cos 2 theta = (sxx - syy) / 2
+  // over the radius, then the minor one and z, as principal_values orders the values.
+  static Mat3 in_plane_frame(const Mat3& sigma) {
+    const Real theta = Real(0.5) * std::atan2(sigma(0, 1), Real(0.5) * (sigma(0, 0) - sigma(1, 1)));
+    const Real c = std::cos(theta), s = std::sin(theta);
+    Mat3 frame;
+    frame << c, -s, 0, s, c, 0, 0, 0, 1;
+    return frame;
   }
 
  private:

@@ -1,6 +1,6 @@
 // The rate pair terms (pair_terms.hpp) one pair at a time: the path of every build, and the
-// only one for 3D, float, the artificial stress, the pairwise coupling, the gradient
-// correction and cracks (rate_terms.hpp picks the path).
+// only one for 3D, float, builds without AVX-512, the artificial stress and cracks
+// (rate_terms.hpp picks the path).
 #pragma once
 
 #include <algorithm>
@@ -34,9 +34,7 @@ struct RatePair {
     Real kernel_ratio() const { return kernel.value(r) * d.inv_w_dx; }
   };
 
-  Own own(Index i) const {
-    return pair_own<D, Terms, Real>(d, i, [](Real value) { return value; });
-  }
+  Own own(Index i) const { return pair_own<D, Terms, Real>(d, i, Partner::splat); }
 
   void flush(const Own& o, Index i) const {
     d.drho[i] += o.drho;

@@ -67,7 +67,7 @@ struct RatePairLanes {
     }
   };
 
-  Own own(Index i) const { return pair_own<2, Terms, V>(d, i, all); }
+  Own own(Index i) const { return pair_own<2, Terms, V>(d, i, Partner::splat); }
 
   void flush(const Own& o, Index i) const {
     const V sums[8] = {o.drho,

@@ -3,11 +3,11 @@
 // of pair_terms.hpp and DESIGN.md 1.2, 1.3 and 1.5: continuity, momentum with the artificial
 // viscosity and the artificial stress, energy, velocity gradient, with the coupling that acts
 // per pair (pairwise) and without one (none; the paper coupling scales a particle's sums
-// after them), with and without the gradient correction's G~ = (M_i + M_j) / 2 G_ij. The reference shares nothing with RatePair but the inputs: its own cubic
-// spline, every ordered pair (i, j), j != i, summed from particle i's side only, in index
-// order, with no cut-off test (the kernel and its gradient are zero from 2h on, and zero
-// from a coincident partner). So the traversal's pairs, its symmetric writes, the kernel's
-// batch pass and the arrangement of each term are all checked.
+// after them), with and without the gradient correction's G~ = (M_i + M_j) / 2 G_ij. The reference
+// shares nothing with RatePair but the inputs: its own cubic spline, every ordered pair (i, j), j
+// != i, summed from particle i's side only, in index order, with no cut-off test (the kernel and
+// its gradient are zero from 2h on, and zero from a coincident partner). So the traversal's pairs,
+// its symmetric writes, the kernel's batch pass and the arrangement of each term are all checked.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>

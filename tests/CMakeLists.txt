@@ -44,8 +44,10 @@ add_executable(iksph_verification_tests
   verification/test_cantilever.cpp
   verification/test_stress_boundary.cpp
   verification/test_driven_bodies.cpp
+  verification/test_hourglass.cpp
 )
 target_include_directories(iksph_verification_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(iksph_verification_tests PRIVATE IKSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(iksph_verification_tests PRIVATE iksph_engine iksph_test_main Catch2::Catch2)
 catch_discover_tests(iksph_verification_tests EXTRA_ARGS --warn NoTests PROPERTIES LABELS verification)
 

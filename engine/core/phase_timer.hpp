@@ -15,6 +15,7 @@ enum class Phase : int {
   sort,
   cells,
   pairs,
+  hourglass,
   update,
   failure,
   plasticity,
@@ -26,7 +27,7 @@ enum class Phase : int {
 };
 inline constexpr int kPhaseCount = static_cast<int>(Phase::count);
 inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames{
-    "sort",       "cells",      "pairs",     "update", "failure",
+    "sort",       "cells",     "pairs",  "hourglass", "update", "failure",
     "plasticity", "boundaries", "time_step", "checks", "output"};
 
 struct TraceEvent {

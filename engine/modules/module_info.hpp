@@ -26,6 +26,7 @@ enum class Effect : int {
   gradient_correction,
   cracks,
   reactions,
+  hourglass,
   count
 };
 inline constexpr int kEffectCount = static_cast<int>(Effect::count);

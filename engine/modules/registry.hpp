@@ -21,6 +21,7 @@
 #include "engine/physics/energy/energy.hpp"
 #include "engine/physics/gradient_correction/gradient_correction.hpp"
 #include "engine/physics/gravity/gravity.hpp"
+#include "engine/physics/hourglass/hourglass.hpp"
 #include "engine/physics/viscosity/viscosity.hpp"
 
 namespace iksph {
@@ -29,7 +30,7 @@ inline constexpr std::array<ModuleInfo, kEffectCount> kModules{
     kGravityModule,        kViscosityModule,  kArtificialStressModule,
     kEnergyModule,         kDampingModule,    kFailureModule,
     kStressBoundaryModule, kExcavationModule, kGradientCorrectionModule,
-    kCracksModule,         kReactionsModule,
+    kCracksModule,         kReactionsModule,  kHourglassModule,
 };
 
 consteval bool registry_matches_enum() {

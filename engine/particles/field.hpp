@@ -49,6 +49,7 @@ enum class Field : int {
   sound_speed,
   artificial_stress,
   reaction,
+  hourglass_deformation,
   count
 };
 inline constexpr int kFieldCount = static_cast<int>(Field::count);
@@ -120,6 +121,9 @@ inline constexpr std::array<FieldInfo, kFieldCount> kFieldCatalogue{{
     // m a from the pair sums alone, before body forces and held axes (reactions); per metre
     // of thickness in 2D, as the masses are
     {Field::reaction, "reaction", "N", FieldType::real, FieldShape::vector, false},
+    // the hourglass control's deformation gradient F = M N^-1 from the start positions
+    {Field::hourglass_deformation, "hourglass_deformation", "-", FieldType::real,
+     FieldShape::matrix, false},
 }};
 
 // The table is indexed by the enum: a field added to one but not the other fails to compile.

@@ -11,6 +11,7 @@
 #include "engine/neighbours/pair_loop.hpp"
 #include "engine/physics/artificial_stress/artificial_stress.hpp"
 #include "engine/physics/gradient_correction/gradient_correction.hpp"
+#include "engine/physics/hourglass/hourglass.hpp"
 #include "engine/physics/rate_terms.hpp"
 #include "engine/physics/stress_rate.hpp"
 
@@ -303,8 +304,11 @@ void Simulation<D>::sum_pair_rates(Real dt) {
     auto scope = timer_.measure(Phase::update);
     predict_mid_step(dt);
   }
-  auto scope = timer_.measure(Phase::pairs);
-  accumulate_pair_terms();
+  {
+    auto scope = timer_.measure(Phase::pairs);
+    accumulate_pair_terms();
+  }
+  if (effects_.has(Effect::hourglass)) add_hourglass_forces();
 }
 
 // The pair loop runs on the mid-step positions, so the cells are built from them: the
@@ -458,6 +462,56 @@ void Simulation<D>::compute_inverse_moments() {
   }
   pairs_with(pair);
   for_each_particle(store_.size(), [&](Index i) { invert_moment<D>(moment, i); });
+}
+
+template <int D>
+void Simulation<D>::add_hourglass_forces() {
+  constexpr int NS = symmetric_components<D>;
+  auto scope = timer_.measure(Phase::hourglass);
+  const Index n = store_.size();
+  const Real* eta =
+      effects_.has(Effect::failure) ? store_.real(Field::failure_mark).data() : nullptr;
+  HourglassMomentPair<D> moments{kernel_};
+  moments.volume = volume_.data();
+  moments.eta = eta;
+  moments.material = store_.integer(Field::material).data();
+  std::array<Real*, NS> current;
+  std::array<Real*, D * D> start;
+  for (int k = 0; k < NS; ++k) {
+    hourglass_moment_[k].assign(n, Real(0));
+    current[k] = moments.current[k] = hourglass_moment_[k].data();
+  }
+  for (int k = 0; k < D * D; ++k) {
+    auto c = store_.real(Field::hourglass_deformation, k);
+    std::fill(c.begin(), c.end(), Real(0));
+    start[k] = moments.start[k] = c.data();
+  }
+  for (int d = 0; d < D; ++d)
+    moments.x0[d] = store_.real(Field::initial_position, d).data();
+  pairs_with(moments);
+
+  const Real alpha = parameters_.modules.get(kHourglassStiffness);
+  const auto material = store_.integer(Field::material);
+  hourglass_stiffness_.resize(n);
+  for_each_particle(n, [&](Index i) {
+    const bool usable = hourglass_deformation<D>(current, start, i);
+    const bool intact = !eta || eta[i] != 0;
+    hourglass_stiffness_[i] =
+        usable && intact ? alpha * materials_[material[i]].youngs_modulus : Real(0);
+  });
+
+  HourglassForcePair<D> forces{kernel_};
+  for (int k = 0; k < D * D; ++k)
+    forces.deformation[k] = start[k];
+  for (int d = 0; d < D; ++d) {
+    forces.x0[d] = moments.x0[d];
+    forces.acceleration[d] = store_.real(Field::acceleration, d).data();
+  }
+  forces.mass = store_.real(Field::mass).data();
+  forces.rho = store_.real(Field::half_density).data();
+  forces.stiffness = hourglass_stiffness_.data();
+  forces.material = moments.material;
+  pairs_with(forces);
 }
 
 template <int D>

@@ -98,6 +98,8 @@ class Simulation {
   void predict_mid_step(Real dt);
   void accumulate_pair_terms();
   void compute_inverse_moments();
+  // The hourglass module's two pair passes (engine/physics/hourglass).
+  void add_hourglass_forces();
   void mark_near_cracks();
   CrackCut<D> crack_cut() const { return {&cracks_, near_crack_.data()}; }
   // Runs the pair loop with fn, through the crack filter when there are cracks.
@@ -125,6 +127,8 @@ class Simulation {
   bool stress_updates_ = false;            // some material's model updates its stress
   bool after_step_hooks_ = false;          // some module that is on has an after-step hook
   std::vector<Real> volume_;  // m / rho at mid-step, for the pair loop (after the sort)
+  std::array<std::vector<Real>, symmetric_components<D>> hourglass_moment_;  // M_i
+  std::vector<Real> hourglass_stiffness_;  // alpha E_i, 0 where i takes no part
   EffectSet effects_;
   PhysicsParameters<D> parameters_;
   std::optional<Box<D>> domain_;

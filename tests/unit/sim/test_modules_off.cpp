@@ -53,6 +53,7 @@ TEST_CASE("with every module off only the skeleton's fields exist", "[sim][modul
   CHECK(sim.particles().enabled_fields() == expected);
   CHECK_FALSE(timed(sim, Phase::failure));
   CHECK_FALSE(timed(sim, Phase::boundaries));
+  CHECK_FALSE(timed(sim, Phase::hourglass));
   CHECK(timed(sim, Phase::pairs));  // the trace does record what runs
 }
 

@@ -262,6 +262,8 @@ class Run {
       resumed_from_ = sim_.steps();
     }
     if (start) sim_.restore(std::move(*start));
+    if (resumed_from_ < 0 && !start && scene.geostatic && scene.geostatic->balance)
+      balance_start(*scene.geostatic);
     if (!options.trace.empty()) sim_.timer().record_trace(true);
     if (options.threads == 0) governor_.emplace(omp_get_max_threads());
     results_.emplace(scene, dir, std::move(so_far));
@@ -271,6 +273,35 @@ class Run {
       std::printf("resuming %s at step %ld (stage %zu of %zu)\n", dir.c_str(), sim_.steps(),
                   cursor_.stage + 1, scene.stages.size());
     last_good_ = sim_.snapshot();
+  }
+
+  // [geostatic] balance: before anything is written, so that a start that does not balance
+  // leaves no results.
+  void balance_start(const SceneGeostatic& geostatic) {
+    const Real zeta = sim_.parameters().modules.get(kDampingRate);
+    const Real limit = 40 / zeta;
+    if (!options_.quiet) {
+      std::printf("balancing the in-situ state in place (at most %.3g s of relaxation)...\n",
+                  limit);
+      std::fflush(stdout);
+    }
+    const auto b = sim_.balance_in_place(geostatic.balance_tolerance, limit);
+    const Real g = sim_.parameters().gravity.norm();
+    if (!b.converged) {
+      char message[512];
+      std::snprintf(message, sizeof message,
+                    "%s: geostatic.balance: not at rest after %.3g s (40 / physics.damping) of "
+                    "relaxation: largest acceleration %.3g g, speed %.3g m/s (tolerance %.3g g); "
+                    "raise balance_tolerance or look for a body that cannot carry its weight",
+                    scene_.source.c_str(), b.time, b.largest_acceleration / g, b.largest_speed,
+                    geostatic.balance_tolerance);
+      throw InputError(message);
+    }
+    if (!options_.quiet)
+      std::printf(
+          "balanced start: %ld steps (%.3g s) of relaxation in place, largest "
+          "acceleration left %.2g g\n",
+          b.steps, b.time, b.largest_acceleration / g);
   }
 
   // Returns the status line of the summary.

@@ -38,10 +38,12 @@ struct SceneStress {
 // The geostatic profile (DESIGN.md 1.10): sigma_v = -density g (surface - y), sigma_h = K0
 // sigma_v; K0 = nu / (1 - nu) of each particle's material unless given.
 struct SceneGeostatic {
-  double surface = 0;   // m, the ground surface's height
-  double density = 0;   // kg/m^3, of the overburden
-  double k0 = -1;       // < 0: nu / (1 - nu)
-  bool initial = true;  // start every body from this state
+  double surface = 0;               // m, the ground surface's height
+  double density = 0;               // kg/m^3, of the overburden
+  double k0 = -1;                   // < 0: nu / (1 - nu)
+  bool initial = true;              // start every body from this state
+  bool balance = false;             // relax to the discrete equilibrium in place before the stages
+  double balance_tolerance = 1e-4;  // of g: the largest acceleration left
 };
 
 // Retaining walls of chosen stiffness: the wall material's Young's modulus is

@@ -192,6 +192,19 @@ inline constexpr KeySpec kGeostaticKeys[] = {
      .kind = KeyKind::boolean,
      .fallback = "true",
      .help = "start every body from this state (false: only stress bodies use it)"},
+    {.table = "geostatic",
+     .name = "balance",
+     .kind = KeyKind::boolean,
+     .fallback = "false",
+     .help = "before the stages, relax the state to the SPH sums' own equilibrium with the "
+             "particles held where they are (needs the effect `damping`)"},
+    {.table = "geostatic",
+     .name = "balance_tolerance",
+     .kind = KeyKind::number,
+     .fallback = "1e-4",
+     .help = "the balance ends once no particle's acceleration exceeds this fraction of g",
+     .lower = above(0),
+     .upper = at_most(0.1)},
 };
 
 inline constexpr KeySpec kWallKeys[] = {

@@ -398,6 +398,10 @@ void read_geostatic(const TomlReader& root, Scene& scene) {
   geo.density = g.number(key(kGeostaticKeys, "density"));
   if (g.has("k0")) geo.k0 = g.number(key(kGeostaticKeys, "k0"));
   geo.initial = g.boolean(key(kGeostaticKeys, "initial"));
+  geo.balance = g.boolean(key(kGeostaticKeys, "balance"));
+  geo.balance_tolerance = g.number(key(kGeostaticKeys, "balance_tolerance"));
+  if (geo.balance && !scene.effects.has(Effect::damping))
+    g.fail("balance", "the balanced start is a damped relaxation: it needs the effect 'damping'");
   g.reject_unknown_keys({kGeostaticKeys});
   scene.geostatic = geo;
 }

@@ -560,6 +560,49 @@ void Simulation<D>::update_stresses() {
 }
 
 template <int D>
+typename Simulation<D>::Balance Simulation<D>::balance_in_place(Real tolerance, Real time_limit) {
+  const Real zeta = effects_.has(Effect::damping) ? parameters_.modules.get(kDampingRate) : 0;
+  if (!(zeta > 0))
+    throw InputError(
+        "the balanced start is a damped relaxation: it needs the effect 'damping' "
+        "and physics.damping > 0");
+  const Real g = parameters_.gravity.norm();
+  if (!(g > 0)) throw InputError("the balanced start balances gravity: physics.gravity is zero");
+  const bool damped = parameters_.damped;
+  parameters_.damped = true;
+  Balance b;
+  while (!b.converged && time_ < time_limit) {
+    step();
+    ++b.steps;
+    const StepView<D> s = view();
+    b.largest_acceleration = b.largest_speed = 0;
+    for (Index i = 0; i < store_.size(); ++i) {
+      Real a2 = 0, v2 = 0;
+      for (int d = 0; d < D; ++d) {
+        s.x[d][i] = store_.real(Field::initial_position, d)[i];
+        a2 += s.a[d][i] * s.a[d][i];
+        v2 += s.v[d][i] * s.v[d][i];
+      }
+      if (s.held(i) == StepView<D>::all_axes) continue;
+      b.largest_acceleration = std::max(b.largest_acceleration, std::sqrt(a2));
+      b.largest_speed = std::max(b.largest_speed, std::sqrt(v2));
+    }
+    b.converged =
+        b.largest_acceleration <= tolerance * g && b.largest_speed <= tolerance * g / zeta;
+  }
+  b.time = time_;
+  const StepView<D> s = view();
+  for (Index i = 0; i < store_.size(); ++i)
+    for (int d = 0; d < D; ++d)
+      if (!((s.held(i) >> d) & 1)) s.v[d][i] = 0;  // a held axis keeps its prescribed velocity
+  parameters_.damped = damped;
+  time_ = last_dt_ = first_dt_ = 0;
+  steps_ = 0;
+  evaluate_rates(0);
+  return b;
+}
+
+template <int D>
 Index Simulation<D>::excavate(Index part, Real level) {
   if (!store_.has(Field::excavation_part))
     throw InternalError("excavate: no excavation parts were assigned");

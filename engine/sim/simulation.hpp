@@ -79,6 +79,21 @@ class Simulation {
   void set_cracks(std::vector<CrackOf<D>> cracks);
   const std::vector<CrackOf<D>>& cracks() const { return cracks_; }
 
+  // The balanced start ([geostatic] balance): damped steps after each of which the particles
+  // are put back where they were, so that the stress and density take up what the motion
+  // would have done while the positions stay. It ends once no particle's acceleration exceeds
+  // tolerance |g| and none moves faster than tolerance |g| / zeta, or at time_limit of
+  // relaxation; then the velocities are zeroed and the clock starts again at zero. The state
+  // then balances the SPH sums at these positions. Throws InputError without damping or
+  // gravity.
+  struct Balance {
+    long steps = 0;
+    Real time = 0;                                     // of relaxation
+    Real largest_acceleration = 0, largest_speed = 0;  // at the end, over the moving particles
+    bool converged = false;
+  };
+  Balance balance_in_place(Real tolerance, Real time_limit);
+
   Energies energies() const;
   Vec<D> linear_momentum() const;
   // z component (2D) or vector (3D) of sum m x (x) v.

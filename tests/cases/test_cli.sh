@@ -44,6 +44,12 @@ expect_refusal "missing file" "cannot open" "$work/none.toml"
 printf '\x00\x01\x02garbage' > "$work/binary.toml"
 expect_refusal "binary garbage" "binary data" "$work/binary.toml"
 expect_refusal "bad option" "unknown option --frobnicate" "$src/cases/geostatic_column.toml" --frobnicate
+expect_refusal "balance without damping" "balance = true: the balanced start is a damped" \
+  "$src/cases/soil_column.toml" --set geostatic.balance=true \
+  --set 'scene.effects=["gravity","viscosity"]'
+expect_refusal "balanced start not at rest" "balance: not at rest after 0.20" \
+  "$src/cases/soil_column.toml" --set geostatic.balance=true \
+  --set geostatic.balance_tolerance=1e-12 --set physics.damping=200
 
 # Several mistakes in one scene: every one on a line of its own, in the file's order of tables.
 out=$("$iksph" run "$src/cases/geostatic_column.toml" --out "$work/bad" --quiet \

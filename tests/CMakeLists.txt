@@ -16,6 +16,7 @@ add_executable(iksph_unit_tests
   unit/physics/test_hard_cases.cpp
   unit/physics/test_stress_rate.cpp
   unit/physics/test_rate_pair_lanes.cpp
+  unit/physics/test_hourglass_lanes.cpp
   unit/physics/test_rate_pair_brute_force.cpp
   unit/scene/test_scene_parser.cpp
   unit/scene/test_scene_warnings.cpp

@@ -7,11 +7,12 @@
 #include "engine/core/error.hpp"
 #include "engine/core/parallel.hpp"
 #include "engine/core/tensor.hpp"
+#include "engine/materials/plastic_keys.hpp"
 #include "engine/modules/step_modules.hpp"
 #include "engine/neighbours/pair_loop.hpp"
 #include "engine/physics/artificial_stress/artificial_stress.hpp"
 #include "engine/physics/gradient_correction/gradient_correction.hpp"
-#include "engine/physics/hourglass/hourglass.hpp"
+#include "engine/physics/hourglass/hourglass_lanes.hpp"
 #include "engine/physics/rate_terms.hpp"
 #include "engine/physics/stress_rate.hpp"
 
@@ -50,6 +51,8 @@ Simulation<D>::Simulation(ParticleStore<D> particles, std::vector<Material> mate
       throw InputError("material '" + m.name + "' has model '" + m.model +
                        "', which needs the effect '" + std::string(name_of(*needed)) + "'");
     stress_updates_ = stress_updates_ || models_.back().updates_stress();
+    const auto state = models_.back().info().state;
+    yields_.push_back(!state.empty() && state[0].name == kPlasticShearStrain[0].name);
   }
   if (!(parameters_.dx > 0)) throw InputError("the particle spacing dx must be positive");
   const auto mat = store_.integer(Field::material);
@@ -469,11 +472,22 @@ void Simulation<D>::add_hourglass_forces() {
   constexpr int NS = symmetric_components<D>;
   auto scope = timer_.measure(Phase::hourglass);
   const Index n = store_.size();
-  const Real* eta =
-      effects_.has(Effect::failure) ? store_.real(Field::failure_mark).data() : nullptr;
+  const auto material = store_.integer(Field::material);
+  hourglass_member_.resize(n);
+  {
+    const Real* eta =
+        effects_.has(Effect::failure) ? store_.real(Field::failure_mark).data() : nullptr;
+    const Real* plastic_strain =
+        store_.has(Field::model_state) ? store_.real(Field::model_state, 0).data() : nullptr;
+    for_each_particle(n, [&](Index i) {
+      const bool failed = eta && eta[i] == 0;
+      const bool yielded = plastic_strain && yields_[material[i]] && plastic_strain[i] > 0;
+      hourglass_member_[i] = failed || yielded ? 0 : 1;
+    });
+  }
   HourglassMomentPair<D> moments{kernel_};
   moments.volume = volume_.data();
-  moments.eta = eta;
+  moments.member = hourglass_member_.data();
   moments.material = store_.integer(Field::material).data();
   std::array<Real*, NS> current;
   std::array<Real*, D * D> start;
@@ -488,16 +502,15 @@ void Simulation<D>::add_hourglass_forces() {
   }
   for (int d = 0; d < D; ++d)
     moments.x0[d] = store_.real(Field::initial_position, d).data();
-  pairs_with(moments);
+  hourglass_pass<HourglassMomentLanesOf<D>>(moments);
 
   const Real alpha = parameters_.modules.get(kHourglassStiffness);
-  const auto material = store_.integer(Field::material);
   hourglass_stiffness_.resize(n);
   for_each_particle(n, [&](Index i) {
     const bool usable = hourglass_deformation<D>(current, start, i);
-    const bool intact = !eta || eta[i] != 0;
-    hourglass_stiffness_[i] =
-        usable && intact ? alpha * materials_[material[i]].youngs_modulus : Real(0);
+    hourglass_stiffness_[i] = usable && hourglass_member_[i] != 0
+                                  ? alpha * materials_[material[i]].youngs_modulus
+                                  : Real(0);
   });
 
   HourglassForcePair<D> forces{kernel_};
@@ -511,7 +524,23 @@ void Simulation<D>::add_hourglass_forces() {
   forces.rho = store_.real(Field::half_density).data();
   forces.stiffness = hourglass_stiffness_.data();
   forces.material = moments.material;
-  pairs_with(forces);
+  hourglass_pass<HourglassForceLanesOf<D>>(forces);
+}
+
+// The lanes where the build and the scene allow them (2D, double, AVX-512, no cracks: the
+// crack filter takes pairs one by one), the batched pairs otherwise.
+template <int D>
+template <class Lanes, class Pairs>
+void Simulation<D>::hourglass_pass(const Pairs& pairs) {
+#if IKSPH_HOURGLASS_LANES
+  if constexpr (D == 2)
+    if (cracks_.empty()) {
+      for_each_pair(grid_, mid_step_positions(), kernel_.support(), Lanes(pairs));
+      return;
+    }
+#endif
+  Pairs copy = pairs;
+  pairs_with(copy);
 }
 
 template <int D>

@@ -115,6 +115,8 @@ class Simulation {
   void compute_inverse_moments();
   // The hourglass module's two pair passes (engine/physics/hourglass).
   void add_hourglass_forces();
+  template <class Lanes, class Pairs>
+  void hourglass_pass(const Pairs& pairs);
   void mark_near_cracks();
   CrackCut<D> crack_cut() const { return {&cracks_, near_crack_.data()}; }
   // Runs the pair loop with fn, through the crack filter when there are cracks.
@@ -144,6 +146,8 @@ class Simulation {
   std::vector<Real> volume_;  // m / rho at mid-step, for the pair loop (after the sort)
   std::array<std::vector<Real>, symmetric_components<D>> hourglass_moment_;  // M_i
   std::vector<Real> hourglass_stiffness_;  // alpha E_i, 0 where i takes no part
+  std::vector<Real> hourglass_member_;     // 1: i is neither failed nor yielded
+  std::vector<bool> yields_;  // per material: its model's state[0] is the plastic strain
   EffectSet effects_;
   PhysicsParameters<D> parameters_;
   std::optional<Box<D>> domain_;

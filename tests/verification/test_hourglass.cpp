@@ -17,11 +17,11 @@ constexpr Real kDx = 0.01;
 constexpr int kSide = 12;
 
 // A free square with only the hourglass module: at rest, undeformed, its rates are zero.
-Simulation<2> free_square() {
+Simulation<2> free_square(Material material = test::soft_solid()) {
   PhysicsParameters<2> p;
   p.dx = kDx;
   p.modules.set(kHourglassStiffness, 1.0);
-  return Simulation<2>(test::square(kSide, kDx), {test::soft_solid()}, {Effect::hourglass}, p);
+  return Simulation<2>(test::square(kSide, kDx), {material}, {Effect::hourglass}, p);
 }
 
 // Moves every particle to `to(x0)` at rest and takes one step: with v = 0 the step's rates are
@@ -99,6 +99,31 @@ TEST_CASE("hourglass: an odd-even displacement is pushed back, momentum kept",
   // Equal and opposite central pair forces: zero net force and torque to round-off.
   CHECK(force.norm() < 1e-12 * scale * s.size());
   CHECK(std::abs(torque) < 1e-12 * scale * kSide * kDx * s.size());
+}
+
+TEST_CASE("hourglass: a particle that has yielded neither feels nor exerts the spring",
+          "[verification][hourglass]") {
+  Material plastic = test::soft_solid();
+  plastic.model = "drucker_prager";
+  plastic.set("cohesion", 1e3).set("friction_angle", 30).set("dilatancy_angle", 0);
+  Simulation<2> sim = free_square(plastic);
+  auto& s = sim.particles();
+  // The left half has yielded (its accumulated plastic shear strain is above zero).
+  auto yielded = [&](const Vec<2>& x0) { return x0[0] < kSide * kDx / 2; };
+  for (Index i = 0; i < s.size(); ++i)
+    if (yielded(s.position_of(i))) s.real(Field::model_state, 0)[i] = 1e-6;
+  rates_at(sim, [&](const Vec<2>& x0, Index) {
+    const long k = std::lround(x0[0] / kDx - 0.5) + std::lround(x0[1] / kDx - 0.5);
+    return Vec<2>(x0 + (k % 2 == 0 ? 1e-4 : -1e-4) * kDx * Vec<2>(1, 0));
+  });
+  Real on_yielded = 0, on_elastic = 0;
+  for (Index i = 0; i < s.size(); ++i) {
+    const Vec<2> x0(s.real(Field::initial_position, 0)[i], s.real(Field::initial_position, 1)[i]);
+    (yielded(x0) ? on_yielded : on_elastic) += acceleration(sim, i).norm();
+  }
+  INFO("sum of |a| on the yielded half " << on_yielded << ", on the elastic half " << on_elastic);
+  CHECK(on_elastic > 0);   // the control acts where the soil is elastic
+  CHECK(on_yielded == 0);  // and exerts nothing on the band, nor the band on its neighbours
 }
 
 namespace {

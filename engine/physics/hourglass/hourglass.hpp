@@ -22,9 +22,12 @@
 // field is third order in r, a small higher-gradient term; at a free face the fitted F is only
 // first order, so a thin member in bending stiffens with alpha (cases/README.md, "Hourglass
 // control", has the cantilever's figures).
-// Failed particles (eta = 0) and supports too depleted to invert take no part: they have no
-// deformation gradient worth the name. The reference is the start of the run, so this is for
-// the moderate deformations of elastic and failing soil, not for flow (plastic models).
+// Failed particles (eta = 0), particles that have yielded (a plastic model's accumulated
+// plastic shear strain above zero) and supports too depleted to invert take no part: a shear
+// band is not affine at the particle scale, and a spring against it would be strength the
+// soil does not have (Griffiths & Lane's slope stood at F = 2 with it, against 1.38). The
+// reference is the start of the run, so this is for the moderate deformations of soil that is
+// elastic where the control acts.
 #pragma once
 
 #include <array>
@@ -50,7 +53,7 @@ struct HourglassMomentPair {
   std::array<Real* __restrict, D * D> start{};  // N_i, row-major
   std::array<const Real* __restrict, D> x0{};   // start positions
   const Real* __restrict volume = nullptr;      // m / rho at mid-step
-  const Real* __restrict eta = nullptr;         // null without failure
+  const Real* __restrict member = nullptr;      // 1: takes part, 0: failed or yielded
   const Index* __restrict material = nullptr;
 
   struct Own {
@@ -64,7 +67,7 @@ struct HourglassMomentPair {
       o.x0[p] = x0[p][i];
     o.volume = volume[i];
     o.material = material[i];
-    o.intact = !eta || eta[i] != 0;
+    o.intact = member[i] != 0;
     return o;
   }
   void flush(const Own& o, Index i) const {
@@ -78,7 +81,7 @@ struct HourglassMomentPair {
   }
   void operator()(Own& o, Index, const BatchedPair<D>& pair) const {
     const Index j = pair.j;
-    if (pair.r2 == 0 || !o.intact || (eta && eta[j] == 0) || material[j] != o.material) return;
+    if (pair.r2 == 0 || !o.intact || member[j] == 0 || material[j] != o.material) return;
     const Real f = pair.gradient_factor, vi = volume[j] * f, vj = o.volume * f;
     Real x0ij[D];
     for (int p = 0; p < D; ++p)

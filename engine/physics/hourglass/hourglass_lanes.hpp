@@ -49,6 +49,27 @@ inline V gradient_factor(const CubicSpline<2>::FactorScales& k, __mmask8 in, V r
   return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, all(1), _CMP_LT_OQ), far, near);
 }
 
+// Runs pair(j, candidates, in) for each eight of i's candidates [j_begin, j_end) that has
+// some within the support, `in` masking those (coincident ones left out: no direction) of i's
+// material; returns how many were within.
+template <class Pair>
+[[gnu::always_inline]] inline std::size_t each_eight(Index i, const PositionView<2>& pos,
+                                                     Index j_begin, Index j_end, Real r2max,
+                                                     const Index* material, Pair&& pair) {
+  const double* const x[2] = {pos.x[0], pos.x[1]};
+  const V xi = all(x[0][i]), yi = all(x[1][i]), limit = all(r2max);
+  std::size_t kept = 0;
+  for (Index j = j_begin; j < j_end; j += 8) {
+    const EightCandidates c = eight_candidates(x, xi, yi, j, j_end, limit);
+    if (c.within == 0) continue;
+    kept += _mm_popcnt_u32(c.within);
+    const __mmask8 in = same_material(_mm512_mask_cmp_pd_mask(c.within, c.r2, all(0), _CMP_NEQ_OQ),
+                                      material, j, material[i]);
+    if (in != 0) pair(j, c, in);
+  }
+  return kept;
+}
+
 }  // namespace hourglass_lanes
 
 // Pass 1 in lanes: M_i and N_i.
@@ -92,37 +113,30 @@ struct HourglassMomentLanes {
     using namespace hourglass_lanes;
     if (!o.intact) return 0;
     const HourglassMomentPair<2> data = d;  // addresses in registers, unaliased by the stores
-    const double* const x[2] = {pos.x[0], pos.x[1]};
-    const V xi = all(x[0][i]), yi = all(x[1][i]), limit = all(r2max);
-    std::size_t kept = 0;
-    for (Index j = j_begin; j < j_end; j += 8) {
-      const EightCandidates c = eight_candidates(x, xi, yi, j, j_end, limit);
-      if (c.within == 0) continue;
-      kept += _mm_popcnt_u32(c.within);
-      __mmask8 in = _mm512_mask_cmp_pd_mask(c.within, c.r2, all(0), _CMP_NEQ_OQ);
-      in = same_material(in, data.material, j, o.material);
-      in = _mm512_mask_cmp_pd_mask(in, load(in, data.member, j), all(0), _CMP_NEQ_OQ);
-      if (in == 0) continue;
-      const V f = gradient_factor(scales, in, c.r2);
-      const V vi = _mm512_mul_pd(load(in, data.volume, j), f), vj = _mm512_mul_pd(o.volume, f);
-      const V xij[2] = {c.dx, c.dy};
-      const V x0ij[2] = {_mm512_sub_pd(o.x0[0], load(in, data.x0[0], j)),
-                         _mm512_sub_pd(o.x0[1], load(in, data.x0[1], j))};
-      for (int p = 0; p < 2; ++p) {
-        for (int q = p; q < 2; ++q) {
-          const V xx = _mm512_mul_pd(xij[p], xij[q]);
-          add_own(in, o.current[sym_index<2>(p, q)], _mm512_sub_pd(all(0), vi), xx);
-          add(in, data.current[sym_index<2>(p, q)], j,
-              _mm512_mul_pd(_mm512_sub_pd(all(0), vj), xx));
-        }
-        for (int q = 0; q < 2; ++q) {
-          const V xx = _mm512_mul_pd(x0ij[p], xij[q]);
-          add_own(in, o.start[p * 2 + q], _mm512_sub_pd(all(0), vi), xx);
-          add(in, data.start[p * 2 + q], j, _mm512_mul_pd(_mm512_sub_pd(all(0), vj), xx));
-        }
-      }
-    }
-    return kept;
+    return each_eight(
+        i, pos, j_begin, j_end, r2max, data.material,
+        [&](Index j, const EightCandidates& c, __mmask8 in) {
+          in = _mm512_mask_cmp_pd_mask(in, load(in, data.member, j), all(0), _CMP_NEQ_OQ);
+          if (in == 0) return;
+          const V f = gradient_factor(scales, in, c.r2);
+          const V vi = _mm512_mul_pd(load(in, data.volume, j), f), vj = _mm512_mul_pd(o.volume, f);
+          const V xij[2] = {c.dx, c.dy};
+          const V x0ij[2] = {_mm512_sub_pd(o.x0[0], load(in, data.x0[0], j)),
+                             _mm512_sub_pd(o.x0[1], load(in, data.x0[1], j))};
+          for (int p = 0; p < 2; ++p) {
+            for (int q = p; q < 2; ++q) {
+              const V xx = _mm512_mul_pd(xij[p], xij[q]);
+              add_own(in, o.current[sym_index<2>(p, q)], _mm512_sub_pd(all(0), vi), xx);
+              add(in, data.current[sym_index<2>(p, q)], j,
+                  _mm512_mul_pd(_mm512_sub_pd(all(0), vj), xx));
+            }
+            for (int q = 0; q < 2; ++q) {
+              const V xx = _mm512_mul_pd(x0ij[p], xij[q]);
+              add_own(in, o.start[p * 2 + q], _mm512_sub_pd(all(0), vi), xx);
+              add(in, data.start[p * 2 + q], j, _mm512_mul_pd(_mm512_sub_pd(all(0), vj), xx));
+            }
+          }
+        });
   }
 };
 
@@ -166,42 +180,35 @@ struct HourglassForceLanes {
     using namespace hourglass_lanes;
     if (!o.takes_part) return 0;
     const HourglassForcePair<2> data = d;
-    const double* const x[2] = {pos.x[0], pos.x[1]};
-    const V xi = all(x[0][i]), yi = all(x[1][i]), limit = all(r2max);
-    std::size_t kept = 0;
-    for (Index j = j_begin; j < j_end; j += 8) {
-      const EightCandidates c = eight_candidates(x, xi, yi, j, j_end, limit);
-      if (c.within == 0) continue;
-      kept += _mm_popcnt_u32(c.within);
-      __mmask8 in = _mm512_mask_cmp_pd_mask(c.within, c.r2, all(0), _CMP_NEQ_OQ);
-      in = same_material(in, data.material, j, o.material);
-      in = _mm512_mask_cmp_pd_mask(in, load(in, data.stiffness, j), all(0), _CMP_NEQ_OQ);
-      if (in == 0) continue;
-      const V f = gradient_factor(scales, in, c.r2);
-      const V xij[2] = {c.dx, c.dy};
-      const V x0ij[2] = {_mm512_sub_pd(o.x0[0], load(in, data.x0[0], j)),
-                         _mm512_sub_pd(o.x0[1], load(in, data.x0[1], j))};
-      const V r02 = _mm512_fmadd_pd(x0ij[0], x0ij[0], _mm512_mul_pd(x0ij[1], x0ij[1]));
-      V normal = all(0);  // eps_ij . x_ij
-      for (int p = 0; p < 2; ++p) {
-        const V f0 = _mm512_add_pd(o.deformation[p * 2], load(in, data.deformation[p * 2], j));
-        const V f1 =
-            _mm512_add_pd(o.deformation[p * 2 + 1], load(in, data.deformation[p * 2 + 1], j));
-        const V predicted = _mm512_fmadd_pd(f0, x0ij[0], _mm512_mul_pd(f1, x0ij[1]));
-        normal = _mm512_fmadd_pd(_mm512_fnmadd_pd(all(0.5), predicted, xij[p]), xij[p], normal);
-      }
-      const V denominator = _mm512_mul_pd(_mm512_mul_pd(r02, o.rho), load(in, data.rho, j));
-      const V spring = _mm512_maskz_div_pd(
-          in, _mm512_mul_pd(_mm512_mul_pd(_mm512_sub_pd(all(0), o.stiffness), f), normal),
-          denominator);
-      const V mass_j = load(in, data.mass, j);
-      for (int p = 0; p < 2; ++p) {
-        const V push = _mm512_mul_pd(spring, xij[p]);
-        add_own(in, o.acceleration[p], _mm512_sub_pd(all(0), mass_j), push);
-        add(in, data.acceleration[p], j, _mm512_mul_pd(o.mass, push));
-      }
-    }
-    return kept;
+    return each_eight(
+        i, pos, j_begin, j_end, r2max, data.material,
+        [&](Index j, const EightCandidates& c, __mmask8 in) {
+          in = _mm512_mask_cmp_pd_mask(in, load(in, data.stiffness, j), all(0), _CMP_NEQ_OQ);
+          if (in == 0) return;
+          const V f = gradient_factor(scales, in, c.r2);
+          const V xij[2] = {c.dx, c.dy};
+          const V x0ij[2] = {_mm512_sub_pd(o.x0[0], load(in, data.x0[0], j)),
+                             _mm512_sub_pd(o.x0[1], load(in, data.x0[1], j))};
+          const V r02 = _mm512_fmadd_pd(x0ij[0], x0ij[0], _mm512_mul_pd(x0ij[1], x0ij[1]));
+          V normal = all(0);  // eps_ij . x_ij
+          for (int p = 0; p < 2; ++p) {
+            const V f0 = _mm512_add_pd(o.deformation[p * 2], load(in, data.deformation[p * 2], j));
+            const V f1 =
+                _mm512_add_pd(o.deformation[p * 2 + 1], load(in, data.deformation[p * 2 + 1], j));
+            const V predicted = _mm512_fmadd_pd(f0, x0ij[0], _mm512_mul_pd(f1, x0ij[1]));
+            normal = _mm512_fmadd_pd(_mm512_fnmadd_pd(all(0.5), predicted, xij[p]), xij[p], normal);
+          }
+          const V denominator = _mm512_mul_pd(_mm512_mul_pd(r02, o.rho), load(in, data.rho, j));
+          const V spring = _mm512_maskz_div_pd(
+              in, _mm512_mul_pd(_mm512_mul_pd(_mm512_sub_pd(all(0), o.stiffness), f), normal),
+              denominator);
+          const V mass_j = load(in, data.mass, j);
+          for (int p = 0; p < 2; ++p) {
+            const V push = _mm512_mul_pd(spring, xij[p]);
+            add_own(in, o.acceleration[p], _mm512_sub_pd(all(0), mass_j), push);
+            add(in, data.acceleration[p], j, _mm512_mul_pd(o.mass, push));
+          }
+        });
   }
 };
 

@@ -10,13 +10,15 @@
 
 namespace iksph {
 
-// After every step a stress particle's stress is put back to its prescribed state.
+// After every step a stress particle's stress is put back to its prescribed state, and so is
+// that of a fixed particle that holds one (a surround's fixed layers with `hold_fixed`).
 struct StressBoundaryHooks {
   static constexpr Effect effect = Effect::stress_boundary;
   template <int D>
   static void after_step(const StepView<D>& s, Index i) {
     constexpr int ND = StepView<D>::ND;
-    if (s.role[i] != role_of(Role::stress_boundary)) return;
+    const bool held = s.holds_stress && s.holds_stress[i];
+    if (s.role[i] != role_of(Role::stress_boundary) && !held) return;
     Real sigma[ND], t[ND];
     for (int k = 0; k < ND; ++k)
       sigma[k] = s.prescribed_stress[k][i];
@@ -65,6 +67,12 @@ inline constexpr KeySpec kStressBoundaryKeys[] = {
      .help = "layers of stress particles",
      .lower = at_least(1),
      .range_note = "(the source uses 5)"},
+    {.table = "bodies.surround",
+     .name = "hold_fixed",
+     .kind = KeyKind::boolean,
+     .fallback = "false",
+     .help = "reset the fixed layers' stress to the state too, so that the stress layers' "
+             "outer neighbours do not drift (the source leaves them free: false)"},
     {.table = "bodies.surround",
      .name = "fixed_layers",
      .kind = KeyKind::integer,

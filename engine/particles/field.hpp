@@ -50,6 +50,7 @@ enum class Field : int {
   artificial_stress,
   reaction,
   hourglass_deformation,
+  holds_stress,
   count
 };
 inline constexpr int kFieldCount = static_cast<int>(Field::count);
@@ -124,6 +125,8 @@ inline constexpr std::array<FieldInfo, kFieldCount> kFieldCatalogue{{
     // the hourglass control's deformation gradient F = M N^-1 from the start positions
     {Field::hourglass_deformation, "hourglass_deformation", "-", FieldType::real,
      FieldShape::matrix, false},
+    // 1: a fixed particle whose stress is reset to prescribed_stress every step (hold_fixed)
+    {Field::holds_stress, "holds_stress", "-", FieldType::integer, FieldShape::scalar, true},
 }};
 
 // The table is indexed by the enum: a field added to one but not the other fails to compile.

@@ -70,6 +70,7 @@ struct SceneSafety {
 struct SceneSurround {
   int stress_layers = 5, fixed_layers = 1;
   SceneStress stress;
+  bool hold_fixed = false;  // the fixed layers' stress is reset to the state too
 };
 
 struct SceneBody {

@@ -35,7 +35,7 @@ std::vector<SceneBody> surrounding_bodies(const SceneBody& body, double dx) {
       b.box.upper.push_back(layer.box.upper[d]);
     }
     b.velocity.assign(D, 0.0);
-    if (stress) b.stress = s.stress;
+    if (stress || s.hold_fixed) b.stress = s.stress;  // fixed with a stress: it holds it
     out.push_back(b);
   }
   return out;

@@ -140,6 +140,10 @@ void apply_initial_stress(ParticleStore<D>& store, const Scene& scene) {
         for (int k = 0; k < ND; ++k)
           store.real(Field::deviatoric_stress, k)[i] = tau[k];
       }
+      if (b.stress && b.role == Role::fixed) {
+        if (!store.has(Field::holds_stress)) store.enable(Field::holds_stress);
+        store.integer(Field::holds_stress)[i] = 1;
+      }
       if (b.stress) {
         const Mat3 sigma = b.stress->geostatic ? scene_geostatic_stress<D>(scene, m, height)
                                                : confining_stress(b.stress->pressure);

@@ -119,6 +119,7 @@ std::optional<SceneSurround> read_surround(const TomlReader& r, const Scene& sce
   s.stress_layers = static_cast<int>(t.integer(key(keys, "stress_layers")));
   s.fixed_layers = static_cast<int>(t.integer(key(keys, "fixed_layers")));
   s.stress = read_stress(r, t, keys, scene, "surround");
+  s.hold_fixed = t.boolean(key(keys, "hold_fixed"));
   t.reject_unknown_keys({keys});
   return s;
 }

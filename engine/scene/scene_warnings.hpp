@@ -4,10 +4,13 @@
 //     particles overlapping, and below 1.2 a particle has too few neighbours for the sums;
 //   - a boundary thinner than the kernel's support 2h: a fixed or roller body, or a
 //     surround's layers, that a particle near it can see through, so that its sums are
-//     truncated and the boundary leaks.
+//     truncated and the boundary leaks;
+//   - a surround that holds its fixed layers' stress with fewer of them than the support
+//     needs: the held state's truncated sums push the stress layers outwards.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -55,6 +58,12 @@ inline std::vector<std::string> fragile_setup_warnings(const Scene& scene) {
                       std::to_string(s.stress_layers + s.fixed_layers) + " layers (" +
                       format_number(layers) + " m), thinner than " + reach +
                       ": the body's outer particles see past it");
+      if (s.hold_fixed && s.fixed_layers * dx < support - 1e-9 * dx)
+        out.push_back(
+            "body '" + b.name + "': its surround holds " + std::to_string(s.fixed_layers) +
+            " fixed layer(s) (" + format_number(s.fixed_layers * dx) + " m), thinner than " +
+            reach + ": the outer stress particles see past them and are pushed out (use " +
+            std::to_string(static_cast<int>(std::ceil(support / dx - 1e-9))) + " fixed layers)");
     }
   }
   return out;

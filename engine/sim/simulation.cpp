@@ -125,6 +125,7 @@ StepView<D> Simulation<D>::view() const {
   if (store.has(Field::fixed_axes)) s.fixed_axes = store.integer(Field::fixed_axes).data();
   if (store.has(Field::reaction_group))
     s.reaction_group = store.integer(Field::reaction_group).data();
+  if (store.has(Field::holds_stress)) s.holds_stress = store.integer(Field::holds_stress).data();
   for (int k = 0; k < ND; ++k) {
     s.tau[k] = real(Field::deviatoric_stress, k);
     s.dtau[k] = real(Field::deviatoric_stress_rate, k);

@@ -128,3 +128,50 @@ TEST_CASE("a column started geostatic between geostatic stress particles stays g
   CHECK(e.worst_yy < 0.02);
   CHECK(e.worst_xy < 0.02);
 }
+
+namespace {
+
+// The crack plate (cases/crack_plate.toml, 1 MPa) after its stage: the smallest principal
+// stress over the plate's four corner particles, over -P (1 where the corners are at -P).
+Real corner_stress(const std::vector<std::string>& overrides) {
+  Simulation<2> sim =
+      build_simulation<2>(parse_scene_file(IKSPH_SOURCE_DIR "/cases/crack_plate.toml", overrides));
+  sim.parameters().damped = true;
+  while (sim.time() < 0.01)
+    sim.step();
+  const auto& s = sim.particles();
+  Real worst = 0;
+  for (const Vec<2> corner :
+       {Vec<2>(0.005, 0.005), Vec<2>(0.995, 0.005), Vec<2>(0.005, 0.995), Vec<2>(0.995, 0.995)}) {
+    Index nearest = -1;
+    for (Index i = 0; i < s.size(); ++i)
+      if (s.integer(Field::role)[i] == role_of(Role::solid) &&
+          (nearest < 0 ||
+           (s.position_of(i) - corner).norm() < (s.position_of(nearest) - corner).norm()))
+        nearest = i;
+    const Real p = sim.pressure(nearest);
+    const Real sxx = -p + s.real(Field::deviatoric_stress, 0)[nearest];
+    const Real syy = -p + s.real(Field::deviatoric_stress, 1)[nearest];
+    const Real sxy = s.real(Field::deviatoric_stress, 2)[nearest];
+    const Real smallest = (sxx + syy) / 2 - std::hypot((sxx - syy) / 2, sxy);
+    worst = std::max(worst, std::abs(smallest / -1e6 - 1));
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("crack plate: a surround whose fixed layers cover the support and hold -P",
+          "[verification][boundaries][crack_plate]") {
+  // The source's surround: one fixed layer, free: the stress layers see past it and drift.
+  const Real source = corner_stress({});
+  // Three fixed layers (2h = 2.6 dx) held at the state: every stress particle's support is
+  // in the prescribed state.
+  const Real held = corner_stress({"bodies.plate.surround.fixed_layers=3",
+                                   "bodies.plate.surround.hold_fixed=true",
+                                   "scene.domain={lower=[-0.1,-0.1],upper=[1.1,1.1]}"});
+  INFO("corners' sigma_2 off -P: " << source << " (source's surround), " << held
+                                   << " (three held fixed layers)");
+  CHECK(source > 0.015);  // measured 2.4 %: the test can fail
+  CHECK(held < 0.01);     // the issue's 1 % (measured 0.16 %)
+}

@@ -81,3 +81,17 @@ TEST_CASE("the project's cases raise no fragile-set-up warning", "[unit][scene]"
   }
   CHECK(scenes >= 10);
 }
+
+TEST_CASE("check warns of held fixed layers thinner than 2h", "[unit][scene]") {
+  auto with = [](const std::string& surround) {
+    std::string text = scene_text(1.3, 3, 5);
+    const std::string old = "surround = { stress_layers = 5, fixed_layers = 1, pressure = 1e5 }";
+    text.replace(text.find(old), old.size(), "surround = { " + surround + ", pressure = 1e5 }");
+    return fragile_setup_warnings(parse_scene_text(text, "w.toml"));
+  };
+  const auto thin = with("stress_layers = 5, fixed_layers = 1, hold_fixed = true");
+  CHECK(thin.size() == 1);
+  CHECK(any_mentions(thin, "its surround holds 1 fixed layer(s) (0.1 m)"));
+  CHECK(any_mentions(thin, "use 3 fixed layers"));
+  CHECK(with("stress_layers = 5, fixed_layers = 3, hold_fixed = true").empty());
+}

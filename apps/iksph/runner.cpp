@@ -275,6 +275,16 @@ class Run {
     last_good_ = sim_.snapshot();
   }
 
+  static std::string format_position(const Vec<D>& x) {
+    std::string out = "(";
+    for (int d = 0; d < D; ++d) {
+      char part[32];
+      std::snprintf(part, sizeof part, "%s%.4g", d ? ", " : "", x[d]);
+      out += part;
+    }
+    return out + ") m";
+  }
+
   // [geostatic] balance: before anything is written, so that a start that does not balance
   // leaves no results.
   void balance_start(const SceneGeostatic& geostatic) {
@@ -291,10 +301,11 @@ class Run {
       char message[512];
       std::snprintf(message, sizeof message,
                     "%s: geostatic.balance: not at rest after %.3g s (40 / physics.damping) of "
-                    "relaxation: largest acceleration %.3g g, speed %.3g m/s (tolerance %.3g g); "
-                    "raise balance_tolerance or look for a body that cannot carry its weight",
+                    "relaxation: largest acceleration %.3g g, speed %.3g m/s (particle %d at "
+                    "%s; tolerance %.3g g); raise balance_tolerance or look for a body that "
+                    "cannot carry its weight",
                     scene_.source.c_str(), b.time, b.largest_acceleration / g, b.largest_speed,
-                    geostatic.balance_tolerance);
+                    b.fastest, format_position(b.fastest_at).c_str(), geostatic.balance_tolerance);
       throw InputError(message);
     }
     if (!options_.quiet)

@@ -615,7 +615,11 @@ typename Simulation<D>::Balance Simulation<D>::balance_in_place(Real tolerance, 
       }
       if (s.held(i) == StepView<D>::all_axes) continue;
       b.largest_acceleration = std::max(b.largest_acceleration, std::sqrt(a2));
-      b.largest_speed = std::max(b.largest_speed, std::sqrt(v2));
+      if (std::sqrt(v2) > b.largest_speed) {
+        b.largest_speed = std::sqrt(v2);
+        b.fastest = store_.integer(Field::id)[i];
+        b.fastest_at = store_.position_of(i);
+      }
     }
     b.converged =
         b.largest_acceleration <= tolerance * g && b.largest_speed <= tolerance * g / zeta;

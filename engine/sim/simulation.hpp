@@ -90,6 +90,8 @@ class Simulation {
     long steps = 0;
     Real time = 0;                                     // of relaxation
     Real largest_acceleration = 0, largest_speed = 0;  // at the end, over the moving particles
+    Index fastest = -1;                                // its id, and where it is
+    Vec<D> fastest_at = Vec<D>::Zero();
     bool converged = false;
   };
   Balance balance_in_place(Real tolerance, Real time_limit);

@@ -47,7 +47,7 @@ expect_refusal "bad option" "unknown option --frobnicate" "$src/cases/geostatic_
 expect_refusal "balance without damping" "balance = true: the balanced start is a damped" \
   "$src/cases/soil_column.toml" --set geostatic.balance=true \
   --set 'scene.effects=["gravity","viscosity"]'
-expect_refusal "balanced start not at rest" "balance: not at rest after 0.20" \
+expect_refusal "balanced start not at rest" "balance: not at rest after 0.20.*(particle [0-9]* at (" \
   "$src/cases/soil_column.toml" --set geostatic.balance=true \
   --set geostatic.balance_tolerance=1e-12 --set physics.damping=200
 

@@ -69,6 +69,56 @@ TEST_CASE("hourglass: no force for any affine motion, edges and corners included
   CHECK(largest < 1e-12 * force_scale());
 }
 
+TEST_CASE("hourglass in 3D: no force for an affine motion, a push back for the mode",
+          "[verification][hourglass]") {
+  constexpr int side = 7;
+  ParticleStore<3> store;
+  fill_box(store, Box<3>{Vec<3>::Zero(), Vec<3>::Constant(side * kDx)}, kDx,
+           FillSpec<3>{0, Role::solid, 1000});
+  PhysicsParameters<3> p;
+  p.dx = kDx;
+  Simulation<3> sim(std::move(store), {test::soft_solid()}, {Effect::hourglass}, p);
+  auto& s = sim.particles();
+  const Mat<3> map = Eigen::AngleAxisd(0.5, Vec<3>(1, 2, 3).normalized()).toRotationMatrix() *
+                     (Mat<3>() << 1.02, 0.01, 0, 0, 0.98, 0.02, 0.01, 0, 1.01).finished();
+  auto move_to = [&](auto to) {
+    for (Index i = 0; i < s.size(); ++i) {
+      Vec<3> x0;
+      for (int d = 0; d < 3; ++d)
+        x0[d] = s.real(Field::initial_position, d)[i];
+      const Vec<3> x = to(x0);
+      for (int d = 0; d < 3; ++d)
+        s.real(Field::position, d)[i] = x[d];
+    }
+    sim.step();
+  };
+  auto a = [&](Index i) {
+    return Vec<3>(s.real(Field::acceleration, 0)[i], s.real(Field::acceleration, 1)[i],
+                  s.real(Field::acceleration, 2)[i]);
+  };
+  move_to([&](const Vec<3>& x0) { return Vec<3>(map * x0 + Vec<3>(0.1, 0.2, -0.1)); });
+  Real largest = 0;
+  for (Index i = 0; i < s.size(); ++i)
+    largest = std::max(largest, a(i).norm());
+  INFO("affine: largest |a| / (E / rho dx) " << largest / force_scale());
+  CHECK(largest < 1e-12 * force_scale());
+  // The odd-even mode, from this deformed start: every particle pushed back.
+  auto parity = [&](const Vec<3>& x0) {
+    const long k = std::lround(x0[0] / kDx - 0.5) + std::lround(x0[1] / kDx - 0.5) +
+                   std::lround(x0[2] / kDx - 0.5);
+    return k % 2 == 0 ? Real(1) : Real(-1);
+  };
+  move_to([&](const Vec<3>& x0) { return Vec<3>(x0 + 1e-4 * kDx * parity(x0) * Vec<3>(1, 0, 0)); });
+  Real weakest = std::numeric_limits<Real>::infinity();
+  for (Index i = 0; i < s.size(); ++i) {
+    Vec<3> x0;
+    for (int d = 0; d < 3; ++d)
+      x0[d] = s.real(Field::initial_position, d)[i];
+    weakest = std::min(weakest, -parity(x0) * a(i)[0]);
+  }
+  CHECK(weakest > 0);
+}
+
 TEST_CASE("hourglass: an odd-even displacement is pushed back, momentum kept",
           "[verification][hourglass]") {
   Simulation<2> sim = free_square();

@@ -27,8 +27,8 @@ enum class Phase : int {
 };
 inline constexpr int kPhaseCount = static_cast<int>(Phase::count);
 inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames{
-    "sort",       "cells",     "pairs",  "hourglass", "update", "failure",
-    "plasticity", "boundaries", "time_step", "checks", "output"};
+    "sort",       "cells",      "pairs",     "hourglass", "update", "failure",
+    "plasticity", "boundaries", "time_step", "checks",    "output"};
 
 struct TraceEvent {
   Phase phase;

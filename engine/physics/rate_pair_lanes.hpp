@@ -32,6 +32,21 @@ inline constexpr bool rate_pair_in_lanes = bool(IKSPH_RATE_PAIR_LANES) && D == 2
 
 #if IKSPH_RATE_PAIR_LANES
 
+// CubicSpline::from_squared in lanes (both pieces, one kept), in the lanes of `in` only (no
+// 0/0 from empty lanes to raise a flag). Shared with the hourglass passes' lanes.
+inline __m512d lane_gradient_factor(const CubicSpline<2>::FactorScales& k, __mmask8 in,
+                                    __m512d r2_in) {
+  typedef double V __attribute__((vector_size(64)));
+  const auto all = [](Real value) -> V { return _mm512_set1_pd(value); };
+  const V r2 = r2_in;
+  const V r = _mm512_maskz_sqrt_pd(in, r2);
+  const V q = r * all(k.inv_h);
+  const V t = all(2) - q;
+  const V near = all(k.near) * (all(-2) + all(1.5) * q);
+  const V far = all(k.far) * t * t * _mm512_maskz_div_pd(in, r, r2);
+  return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, all(1), _CMP_LT_OQ), far, near);
+}
+
 template <class Terms>
 struct RatePairLanes {
   // GCC's vector type (+ - * / act lane by lane): __m512d without its may_alias attribute,
@@ -131,16 +146,7 @@ struct RatePairLanes {
     return kept;
   }
 
-  // CubicSpline::from_squared in lanes (both pieces, one kept), in the lanes of `in` only (no
-  // 0/0 from empty lanes to raise a flag).
-  V gradient_factor(__mmask8 in, V r2) const {
-    const V r = _mm512_maskz_sqrt_pd(in, r2);
-    const V q = r * all(kernel_scales.inv_h);
-    const V t = all(2) - q;
-    const V near = all(kernel_scales.near) * (all(-2) + all(1.5) * q);
-    const V far = all(kernel_scales.far) * t * t * _mm512_maskz_div_pd(in, r, r2);
-    return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, all(1), _CMP_LT_OQ), far, near);
-  }
+  V gradient_factor(__mmask8 in, V r2) const { return lane_gradient_factor(kernel_scales, in, r2); }
 };
 
 #endif

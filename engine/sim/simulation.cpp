@@ -489,7 +489,7 @@ void Simulation<D>::add_hourglass_forces() {
   HourglassMomentPair<D> moments{kernel_};
   moments.volume = volume_.data();
   moments.member = hourglass_member_.data();
-  moments.material = store_.integer(Field::material).data();
+  moments.material = material.data();
   std::array<Real*, NS> current;
   std::array<Real*, D * D> start;
   for (int k = 0; k < NS; ++k) {
@@ -606,10 +606,11 @@ typename Simulation<D>::Balance Simulation<D>::balance_in_place(Real tolerance, 
     ++b.steps;
     const StepView<D> s = view();
     b.largest_acceleration = b.largest_speed = 0;
+    const auto x0 = vector_field(store_, Field::initial_position);
     for (Index i = 0; i < store_.size(); ++i) {
       Real a2 = 0, v2 = 0;
       for (int d = 0; d < D; ++d) {
-        s.x[d][i] = store_.real(Field::initial_position, d)[i];
+        s.x[d][i] = x0[d][i];
         a2 += s.a[d][i] * s.a[d][i];
         v2 += s.v[d][i] * s.v[d][i];
       }

@@ -10,6 +10,7 @@
 
 #include "engine/neighbours/within_support.hpp"
 #include "engine/physics/hourglass/hourglass.hpp"
+#include "engine/physics/rate_pair_lanes.hpp"
 
 #define IKSPH_HOURGLASS_LANES IKSPH_EIGHT_CANDIDATES
 
@@ -38,17 +39,6 @@ inline __mmask8 same_material(__mmask8 in, const Index* material, Index j, Index
   const __m256i theirs = _mm256_maskz_loadu_epi32(in, material + j);
   return _mm256_mask_cmpeq_epi32_mask(in, theirs, _mm256_set1_epi32(own));
 }
-// CubicSpline::from_squared's factor in the lanes of `in`, as RatePairLanes works it out.
-inline V gradient_factor(const CubicSpline<2>::FactorScales& k, __mmask8 in, V r2) {
-  const V r = _mm512_maskz_sqrt_pd(in, r2);
-  const V q = _mm512_mul_pd(r, all(k.inv_h));
-  const V t = _mm512_sub_pd(all(2), q);
-  const V near = _mm512_mul_pd(all(k.near), _mm512_fmadd_pd(all(1.5), q, all(-2)));
-  const V far =
-      _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(all(k.far), t), t), _mm512_maskz_div_pd(in, r, r2));
-  return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, all(1), _CMP_LT_OQ), far, near);
-}
-
 // Runs pair(j, candidates, in) for each eight of i's candidates [j_begin, j_end) that has
 // some within the support, `in` masking those (coincident ones left out: no direction) of i's
 // material; returns how many were within.
@@ -118,7 +108,7 @@ struct HourglassMomentLanes {
         [&](Index j, const EightCandidates& c, __mmask8 in) {
           in = _mm512_mask_cmp_pd_mask(in, load(in, data.member, j), all(0), _CMP_NEQ_OQ);
           if (in == 0) return;
-          const V f = gradient_factor(scales, in, c.r2);
+          const V f = lane_gradient_factor(scales, in, c.r2);
           const V vi = _mm512_mul_pd(load(in, data.volume, j), f), vj = _mm512_mul_pd(o.volume, f);
           const V xij[2] = {c.dx, c.dy};
           const V x0ij[2] = {_mm512_sub_pd(o.x0[0], load(in, data.x0[0], j)),
@@ -185,7 +175,7 @@ struct HourglassForceLanes {
         [&](Index j, const EightCandidates& c, __mmask8 in) {
           in = _mm512_mask_cmp_pd_mask(in, load(in, data.stiffness, j), all(0), _CMP_NEQ_OQ);
           if (in == 0) return;
-          const V f = gradient_factor(scales, in, c.r2);
+          const V f = lane_gradient_factor(scales, in, c.r2);
           const V xij[2] = {c.dx, c.dy};
           const V x0ij[2] = {_mm512_sub_pd(o.x0[0], load(in, data.x0[0], j)),
                              _mm512_sub_pd(o.x0[1], load(in, data.x0[1], j))};

@@ -46,6 +46,7 @@ add_executable(iksph_verification_tests
   verification/test_stress_boundary.cpp
   verification/test_driven_bodies.cpp
   verification/test_hourglass.cpp
+  verification/test_corrected_formulation.cpp
   verification/test_balanced_start.cpp
 )
 target_include_directories(iksph_verification_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -4,7 +4,7 @@
 // skipped by a test the compiler hoists out of the particle loop. Hooks run in the order of
 // StepModules' list, which is part of what the results' bits depend on.
 //
-//   pair_sums(view, i)                   reads the pair sums before anything is added
+//   pair_sums(view, i)                   reads or completes the pair sums before the factor
 //   mid_step(view, i, half, energy&)      the mid-step internal energy (for the pressure)
 //   stress(view, i, sigma, rho)           per-particle inputs from the mid-step stress
 //   rate_factor(view, i, own&)            a factor on every rate of i (the paper coupling)

@@ -51,6 +51,7 @@ enum class Field : int {
   reaction,
   hourglass_deformation,
   holds_stress,
+  corrected_stress,
   count
 };
 inline constexpr int kFieldCount = static_cast<int>(Field::count);
@@ -127,6 +128,8 @@ inline constexpr std::array<FieldInfo, kFieldCount> kFieldCatalogue{{
      FieldShape::matrix, false},
     // 1: a fixed particle whose stress is reset to prescribed_stress every step (hold_fixed)
     {Field::holds_stress, "holds_stress", "-", FieldType::integer, FieldShape::scalar, true},
+    // sigma M^-1 at mid-step, the corrected formulation's per-particle factor of the momentum
+    {Field::corrected_stress, "corrected_stress", "Pa", FieldType::real, FieldShape::matrix, false},
 }};
 
 // The table is indexed by the enum: a field added to one but not the other fails to compile.

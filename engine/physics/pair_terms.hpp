@@ -7,7 +7,11 @@
 //   energy      de_i   = -1/2 sum_j m_j (S_i + S_j - Pi_ij I + ...) : (v_ij (x) G_ij)
 //   vel. grad.  L_i^ab = -sum_j (m_j / rho_j) v_ij^a G_ij^b,       S = sigma / rho^2
 // with G_ij = eta_i g_ij ("paper", applied per particle after the sums: it scales all of i's
-// rates alike) or eta_i eta_j g_ij ("pairwise", per pair), g_ij = grad_i W_ij.
+// rates alike) or eta_i eta_j g_ij ("pairwise", per pair), g_ij = grad_i W_ij. The corrected
+// formulation (formulation.hpp) takes, in place of the continuity and the momentum's S,
+//   momentum    dv_i   = sum_j (V_j / rho_i) (Q_i + Q_j - rho_i rho_j (Pi_ij I - ...)) G_ij
+// with Q = sigma M^-1 (not symmetric), the same tensor in the energy, and its continuity
+// per particle from the corrected velocity gradient (gradient_correction.hpp).
 // Each pair is evaluated once and written to both particles (g_ji = -g_ij, v_ji = -v_ij).
 // Every optional term is a template flag, so an effect that is off costs no instruction.
 //
@@ -26,26 +30,38 @@
 #include "engine/core/tensor.hpp"
 #include "engine/core/types.hpp"
 #include "engine/modules/registry.hpp"
+#include "engine/physics/formulation.hpp"
 
 namespace iksph {
 
-template <bool Viscosity, bool ArtificialStress, bool Energy, Coupling Eta, bool Correction>
+template <bool Viscosity, bool ArtificialStress, bool Energy, Coupling Eta, PairGradient G>
 struct PairTerms {
   static constexpr bool viscosity = Viscosity;
   static constexpr bool artificial_stress = ArtificialStress;
   static constexpr bool energy = Energy;
   static constexpr Coupling coupling = Eta;
-  static constexpr bool gradient_correction = Correction;
+  static constexpr PairGradient gradient = G;
+  static constexpr bool mean_corrected = G == PairGradient::mean_corrected;
+  static constexpr bool corrected = G == PairGradient::corrected;
 };
 
 // Calls fn.template operator()<Terms>() with the flags the effects ask for: the one runtime
 // branch of a step, taken once before the pair loop.
 template <class Fn>
 void with_pair_terms(bool viscosity, bool artificial_stress, bool energy, Coupling coupling,
-                     bool correction, Fn&& fn) {
+                     PairGradient gradient, Fn&& fn) {
   auto by_correction = [&]<bool V, bool A, bool E, Coupling C>() {
-    correction ? fn.template operator()<PairTerms<V, A, E, C, true>>()
-               : fn.template operator()<PairTerms<V, A, E, C, false>>();
+    switch (gradient) {
+      case PairGradient::plain:
+        fn.template operator()<PairTerms<V, A, E, C, PairGradient::plain>>();
+        break;
+      case PairGradient::mean_corrected:
+        fn.template operator()<PairTerms<V, A, E, C, PairGradient::mean_corrected>>();
+        break;
+      case PairGradient::corrected:
+        fn.template operator()<PairTerms<V, A, E, C, PairGradient::corrected>>();
+        break;
+    }
   };
   auto by_coupling = [&]<bool V, bool A, bool E>() {
     switch (coupling) {
@@ -81,7 +97,10 @@ struct RatePairData {
   const Real* __restrict sound_speed = nullptr;
   std::array<const Real* __restrict, NS> artificial_stress{};
   const Real* __restrict eta = nullptr;
-  std::array<const Real* __restrict, NS> inverse_moment{};  // gradient_correction only
+  std::array<const Real* __restrict, NS> inverse_moment{};  // mean-corrected only
+  // the corrected formulation only: Q = sigma M^-1 (row-major) and 1 / rho at mid-step
+  std::array<const Real* __restrict, D * D> corrected_stress{};
+  const Real* __restrict inverse_density = nullptr;
   // outputs
   Real* __restrict drho = nullptr;
   std::array<Real* __restrict, D> acceleration{};
@@ -107,7 +126,8 @@ struct PairOwn {
   static constexpr int NS = symmetric_components<D>;
   V v[D];
   V specific_stress[NS], artificial_stress[NS], inverse_moment[NS];
-  V rho, mass, volume, sound_speed, eta;
+  V corrected_stress[D * D];
+  V rho, mass, volume, sound_speed, eta, inverse_density;
   V drho, denergy;
   V acceleration[D];
   V velocity_gradient[D * D];
@@ -122,10 +142,13 @@ PairOwn<D, V> pair_own(const RatePairData<D>& d, Index i, Splat splat) {
   for (int k = 0; k < D; ++k)
     o.v[k] = splat(d.v[k][i]);
   for (int k = 0; k < NS; ++k) {
-    o.specific_stress[k] = splat(d.specific_stress[k][i]);
+    o.specific_stress[k] = splat(Terms::corrected ? 0 : d.specific_stress[k][i]);
     o.artificial_stress[k] = splat(Terms::artificial_stress ? d.artificial_stress[k][i] : 0);
-    o.inverse_moment[k] = splat(Terms::gradient_correction ? d.inverse_moment[k][i] : 0);
+    o.inverse_moment[k] = splat(Terms::mean_corrected ? d.inverse_moment[k][i] : 0);
   }
+  for (int k = 0; k < D * D; ++k)
+    o.corrected_stress[k] = splat(Terms::corrected ? d.corrected_stress[k][i] : 0);
+  o.inverse_density = splat(Terms::corrected ? d.inverse_density[i] : 0);
   o.rho = splat(d.rho[i]);
   o.mass = splat(d.mass[i]);
   o.volume = splat(d.volume[i]);
@@ -178,6 +201,69 @@ template <int D, class Partner, class V>
   return (all(-d.alpha) * c * mu + all(d.beta) * mu * mu) * (spread * inverse);
 }
 
+// f_ij^n of the artificial stress, f_ij = W(r_ij) / W(dx).
+template <int D, class Partner>
+[[gnu::always_inline]] inline auto artificial_stress_weight(const RatePairData<D>& d,
+                                                            const Partner& j) {
+  const auto f = j.kernel_ratio();
+  auto fn = Partner::splat(1);
+  for (int k = 0; k < d.stress_exponent; ++k)
+    fn = fn * f;
+  return fn;
+}
+
+// The corrected formulation's momentum vector (Q_i + Q_j - rho_i rho_j (Pi_ij I - (R_i + R_j)
+// f^n)) g_ij. The viscosity and the artificial stress keep the paper's force exactly: written
+// with the V_i V_j of this form, their S-like terms carry rho_i rho_j. The viscous part acts
+// along x_ij, so the torque stays zero with it.
+template <int D, class Terms, class Partner, class V>
+[[gnu::always_inline]] inline void corrected_momentum(const RatePairData<D>& d,
+                                                      const PairOwn<D, V>& o, const Partner& j,
+                                                      const V (&vij)[D], const V (&xij)[D], V r2,
+                                                      const V (&g)[D], V (&ag)[D]) {
+  V a[D * D];  // row-major, not symmetric
+  for (int k = 0; k < D * D; ++k)
+    a[k] = o.corrected_stress[k] + j.load(d.corrected_stress[k]);
+  if constexpr (Terms::viscosity || Terms::artificial_stress) {
+    const V densities = o.rho * j.load(d.rho);
+    if constexpr (Terms::viscosity) {
+      const V pi = densities * viscous_pressure(d, o, j, dot<D>(vij, xij), r2);
+      for (int k = 0; k < D; ++k)
+        a[k * D + k] = a[k * D + k] - pi;
+    }
+    if constexpr (Terms::artificial_stress) {
+      const V fn = densities * artificial_stress_weight(d, j);
+      for (int p = 0; p < D; ++p)
+        for (int q = 0; q < D; ++q)
+          a[p * D + q] = a[p * D + q] + fn * (o.artificial_stress[sym_index<D>(p, q)] +
+                                              j.load(d.artificial_stress[sym_index<D>(p, q)]));
+    }
+  }
+  for (int p = 0; p < D; ++p) {
+    V sum = a[p * D] * g[0];
+    for (int q = 1; q < D; ++q)
+      sum = sum + a[p * D + q] * g[q];
+    ag[p] = sum;
+  }
+}
+
+// The momentum and the energy of a pair to both sides: i's sums take side_i, j's side_j.
+template <int D, class Terms, class Partner, class V>
+[[gnu::always_inline]] inline void add_momentum_and_energy(const RatePairData<D>& d,
+                                                           PairOwn<D, V>& o, const Partner& j,
+                                                           const V (&vij)[D], const V (&ag)[D],
+                                                           V side_i, V side_j) {
+  for (int k = 0; k < D; ++k) {
+    j.add_own(o.acceleration[k], side_i, ag[k]);
+    j.add(d.acceleration[k], -(side_j * ag[k]));
+  }
+  if constexpr (Terms::energy) {
+    const V work = Partner::splat(0.5) * dot<D>(vij, ag);
+    j.subtract_own(o.denergy, side_i, work);
+    j.add(d.denergy, -(side_j * work));
+  }
+}
+
 // The terms of the pair (i, j) with x_ij, |x_ij|^2 and g_ij = x_ij gradient_factor, added to
 // i's sums in `o` and to j's in memory through `j`.
 // Always inlined into the path's pair loop: a call per pair (or per eight) would pass i's sums
@@ -204,50 +290,48 @@ template <int D, class Terms, class Partner, class V>
     else
       return factor;
   };
-  // The velocity gradient takes the plain g (corrected per particle afterwards); the
-  // conservative sums take the corrected, still antisymmetric, g~ when the effect is on.
-  V gc[D];
-  if constexpr (Terms::gradient_correction) {
-    V mean_moment[NS];
-    for (int k = 0; k < NS; ++k)
-      mean_moment[k] = all(0.5) * (o.inverse_moment[k] + j.load(d.inverse_moment[k]));
-    symmetric_times<D>(mean_moment, g, gc);
+  V ag[D];  // the momentum's vector, the pair tensor times the gradient
+  if constexpr (Terms::corrected) {
+    corrected_momentum<D, Terms>(d, o, j, vij, xij, r2, g, ag);
+    // m_i a_i = V_i V_j (...) g: i's side V_j / rho_i, j's V_i / rho_j. No continuity here:
+    // it is -rho tr(L M^-1) per particle.
+    const V side_i = coupled(j.load(d.volume) * o.inverse_density);
+    const V side_j = coupled(o.volume * j.load(d.inverse_density));
+    add_momentum_and_energy<D, Terms>(d, o, j, vij, ag, side_i, side_j);
   } else {
-    for (int k = 0; k < D; ++k)
-      gc[k] = g[k];
-  }
+    // The velocity gradient takes the plain g (corrected per particle afterwards); the
+    // conservative sums take the corrected, still antisymmetric, g~ when the effect is on.
+    V gc[D];
+    if constexpr (Terms::mean_corrected) {
+      V mean_moment[NS];
+      for (int k = 0; k < NS; ++k)
+        mean_moment[k] = all(0.5) * (o.inverse_moment[k] + j.load(d.inverse_moment[k]));
+      symmetric_times<D>(mean_moment, g, gc);
+    } else {
+      for (int k = 0; k < D; ++k)
+        gc[k] = g[k];
+    }
 
-  V a[NS];  // the pair's tensor S_i + S_j - Pi_ij I + (R_i + R_j) f^n, symmetric
-  for (int k = 0; k < NS; ++k)
-    a[k] = o.specific_stress[k] + j.load(d.specific_stress[k]);
-  if constexpr (Terms::viscosity) {
-    const V pi = viscous_pressure(d, o, j, dot<D>(vij, xij), r2);
-    for (int k = 0; k < D; ++k)
-      a[sym_index<D>(k, k)] = a[sym_index<D>(k, k)] - pi;
-  }
-  if constexpr (Terms::artificial_stress) {
-    const V f = j.kernel_ratio();
-    V fn = all(1);
-    for (int k = 0; k < d.stress_exponent; ++k)
-      fn = fn * f;
+    V a[NS];  // the pair's tensor S_i + S_j - Pi_ij I + (R_i + R_j) f^n, symmetric
     for (int k = 0; k < NS; ++k)
-      a[k] = a[k] + fn * (o.artificial_stress[k] + j.load(d.artificial_stress[k]));
-  }
-  V ag[D];
-  symmetric_times<D>(a, gc, ag);
+      a[k] = o.specific_stress[k] + j.load(d.specific_stress[k]);
+    if constexpr (Terms::viscosity) {
+      const V pi = viscous_pressure(d, o, j, dot<D>(vij, xij), r2);
+      for (int k = 0; k < D; ++k)
+        a[sym_index<D>(k, k)] = a[sym_index<D>(k, k)] - pi;
+    }
+    if constexpr (Terms::artificial_stress) {
+      const V fn = artificial_stress_weight(d, j);
+      for (int k = 0; k < NS; ++k)
+        a[k] = a[k] + fn * (o.artificial_stress[k] + j.load(d.artificial_stress[k]));
+    }
+    symmetric_times<D>(a, gc, ag);
 
-  const V side_i = coupled(j.load(d.mass)), side_j = coupled(o.mass);
-  const V divergence = dot<D>(vij, gc);
-  j.add_own(o.drho, side_i, divergence);
-  j.add(d.drho, side_j * divergence);
-  for (int k = 0; k < D; ++k) {
-    j.add_own(o.acceleration[k], side_i, ag[k]);
-    j.add(d.acceleration[k], -(side_j * ag[k]));
-  }
-  if constexpr (Terms::energy) {
-    const V work = all(0.5) * dot<D>(vij, ag);
-    j.subtract_own(o.denergy, side_i, work);
-    j.add(d.denergy, -(side_j * work));
+    const V side_i = coupled(j.load(d.mass)), side_j = coupled(o.mass);
+    const V divergence = dot<D>(vij, gc);
+    j.add_own(o.drho, side_i, divergence);
+    j.add(d.drho, side_j * divergence);
+    add_momentum_and_energy<D, Terms>(d, o, j, vij, ag, side_i, side_j);
   }
   const V volume_i = coupled(j.load(d.volume)), volume_j = coupled(o.volume);
   for (int p = 0; p < D; ++p)

@@ -127,6 +127,7 @@ struct Scene {
   std::vector<SceneBody> bodies;
   std::vector<double> gravity;
   Coupling coupling = Coupling::paper;
+  Formulation formulation = Formulation::paper;
   ModuleValues module_values;  // every numeric key of the [physics] tables
   TimeStepParameters time_step;
   FaultChecks checks;

@@ -163,6 +163,7 @@ PhysicsParameters<D> build_parameters(const Scene& scene) {
   p.h_ratio = scene.smoothing_ratio;
   p.gravity = to_vec<D>(scene.gravity);
   p.coupling = scene.coupling;
+  p.formulation = scene.formulation;
   p.modules = scene.module_values;
   p.time_step = scene.time_step;
   p.checks = scene.checks;

@@ -303,6 +303,8 @@ void read_physics(const TomlReader& r, Scene& scene) {
   scene.gravity = r.vector(key(keys, "gravity"), scene.dimension);
   scene.coupling =
       r.string(key(keys, "coupling")) == "pairwise" ? Coupling::pairwise : Coupling::paper;
+  scene.formulation = r.string(key(keys, "formulation")) == "corrected" ? Formulation::corrected
+                                                                        : Formulation::paper;
   read_module_numbers(r, "physics", scene);
   r.reject_unknown_keys({keys});
 }

@@ -4,6 +4,7 @@
 #include "engine/core/types.hpp"
 #include "engine/failure/failure.hpp"
 #include "engine/particles/role.hpp"
+#include "engine/physics/formulation.hpp"
 #include "engine/scene/module_values.hpp"
 
 namespace iksph {
@@ -33,6 +34,7 @@ struct PhysicsParameters {
   Real h_ratio = 1.3;  // h / dx
   Vec<D> gravity = Vec<D>::Zero();
   Coupling coupling = Coupling::paper;
+  Formulation formulation = Formulation::paper;
   // The modules' coefficients (viscosity's alpha and beta, the damping rate, ...) by their
   // declarations (module_values.hpp): the scene's value, else the declared default.
   ModuleValues modules;

@@ -44,6 +44,8 @@ Simulation<D>::Simulation(ParticleStore<D> particles, std::vector<Material> mate
       domain_(domain),
       kernel_(parameters.h()) {
   if (materials_.empty()) throw InputError("a simulation needs at least one material");
+  // The corrected formulation stands on the moments and the corrected velocity gradient.
+  if (parameters_.formulation == Formulation::corrected) effects_.on(Effect::gradient_correction);
   for (const auto& m : materials_) {
     models_.emplace_back(m);
     if (models_.back().needs_energy()) effects_.on(Effect::energy);
@@ -89,6 +91,7 @@ void Simulation<D>::enable_fields() {
     state = std::max(state, m.state_size());
   }
   if (state > 0) store_.enable(Field::model_state, static_cast<int>(state));
+  if (parameters_.formulation == Formulation::corrected) store_.enable(Field::corrected_stress);
   if (fresh_mark && store_.has(Field::failure_mark))
     for (Real& eta : store_.real(Field::failure_mark))
       eta = 1;  // every particle starts intact
@@ -147,6 +150,7 @@ StepView<D> Simulation<D>::view() const {
   s.gravity = parameters_.gravity;
   s.damping = parameters_.damped ? parameters_.modules.get(kDampingRate) : 0;
   s.coupling = effects_.has(Effect::failure) ? parameters_.coupling : Coupling::none;
+  s.formulation = parameters_.formulation;
   if (effects_.has(Effect::artificial_stress))
     s.artificial_stress_epsilon = parameters_.modules.get(kArtificialStressEpsilon);
   for (int k = 0; k < kEffectCount; ++k)
@@ -396,10 +400,17 @@ void Simulation<D>::accumulate_pair_terms() {
     data.velocity_gradient[k] = store_.real(Field::velocity_gradient, k).data();
   if (effects_.has(Effect::energy)) data.denergy = store_.real(Field::energy_rate).data();
   if (!cracks_.empty()) mark_near_cracks();
+  const bool corrected = parameters_.formulation == Formulation::corrected;
   if (effects_.has(Effect::gradient_correction)) {
     compute_inverse_moments();
     for (int k = 0; k < NS; ++k)
       data.inverse_moment[k] = store_.real(Field::gradient_moment, k).data();
+  }
+  if (corrected) {
+    compute_corrected_stress();
+    for (int k = 0; k < D * D; ++k)
+      data.corrected_stress[k] = store_.real(Field::corrected_stress, k).data();
+    data.inverse_density = inverse_density_.data();
   }
   data.set_smoothing_length(kernel_.h());
   if (effects_.has(Effect::viscosity)) {
@@ -423,8 +434,7 @@ void Simulation<D>::accumulate_pair_terms() {
 
   const Coupling coupling = effects_.has(Effect::failure) ? parameters_.coupling : Coupling::none;
   with_pair_terms(effects_.has(Effect::viscosity), effects_.has(Effect::artificial_stress),
-                  effects_.has(Effect::energy), coupling, effects_.has(Effect::gradient_correction),
-                  [&]<class Terms>() {
+                  effects_.has(Effect::energy), coupling, pair_gradient(), [&]<class Terms>() {
                     pair_evaluations_ += sum_rate_terms<D, Terms>(grid_, mid_step_positions(), data,
                                                                   kernel_, crack_cut());
                   });
@@ -466,6 +476,38 @@ void Simulation<D>::compute_inverse_moments() {
   }
   pairs_with(pair);
   for_each_particle(store_.size(), [&](Index i) { invert_moment<D>(moment, i); });
+}
+
+// Q_i = sigma_i M_i^-1 and 1 / rho_i at mid-step, the corrected formulation's inputs.
+template <int D>
+void Simulation<D>::compute_corrected_stress() {
+  inverse_density_.resize(store_.size());
+  const StepView<D> s = view();
+  std::array<Real*, D * D> q;
+  for (int k = 0; k < D * D; ++k)
+    q[k] = store_.real(Field::corrected_stress, k).data();
+  Real* inverse_density = inverse_density_.data();
+  for_each_particle(store_.size(), [&](Index i) {
+    const Real rho = s.rhoh[i];
+    Mat<D> sigma, inverse;
+    for (int p = 0; p < D; ++p)
+      for (int c = p; c < D; ++c) {
+        sigma(p, c) = sigma(c, p) = s.specific_stress[sym_index<D>(p, c)][i] * (rho * rho);
+        inverse(p, c) = inverse(c, p) = s.gradient_moment[sym_index<D>(p, c)][i];
+      }
+    const Mat<D> product = sigma * inverse;
+    for (int p = 0; p < D; ++p)
+      for (int c = 0; c < D; ++c)
+        q[p * D + c][i] = product(p, c);
+    inverse_density[i] = 1 / rho;
+  });
+}
+
+template <int D>
+PairGradient Simulation<D>::pair_gradient() const {
+  if (parameters_.formulation == Formulation::corrected) return PairGradient::corrected;
+  return effects_.has(Effect::gradient_correction) ? PairGradient::mean_corrected
+                                                   : PairGradient::plain;
 }
 
 template <int D>

@@ -115,6 +115,8 @@ class Simulation {
   void predict_mid_step(Real dt);
   void accumulate_pair_terms();
   void compute_inverse_moments();
+  void compute_corrected_stress();
+  PairGradient pair_gradient() const;
   // The hourglass module's two pair passes (engine/physics/hourglass).
   void add_hourglass_forces();
   template <class Lanes, class Pairs>
@@ -145,7 +147,8 @@ class Simulation {
   std::vector<ConstitutiveModel> models_;  // one per material, constants worked out once
   bool stress_updates_ = false;            // some material's model updates its stress
   bool after_step_hooks_ = false;          // some module that is on has an after-step hook
-  std::vector<Real> volume_;  // m / rho at mid-step, for the pair loop (after the sort)
+  std::vector<Real> volume_;           // m / rho at mid-step, for the pair loop (after the sort)
+  std::vector<Real> inverse_density_;  // 1 / rho at mid-step (corrected formulation)
   std::array<std::vector<Real>, symmetric_components<D>> hourglass_moment_;  // M_i
   std::vector<Real> hourglass_stiffness_;  // alpha E_i, 0 where i takes no part
   std::vector<Real> hourglass_member_;     // 1: i is neither failed nor yielded

@@ -12,6 +12,7 @@
 #include "engine/modules/module_info.hpp"
 #include "engine/particles/particle_store.hpp"
 #include "engine/particles/role.hpp"
+#include "engine/physics/formulation.hpp"
 
 namespace iksph {
 
@@ -48,6 +49,7 @@ struct StepView {
   Vec<D> gravity = Vec<D>::Zero();
   Real damping = 0;
   Coupling coupling = Coupling::none;
+  Formulation formulation = Formulation::paper;
   Real artificial_stress_epsilon = 0;
 
   std::array<bool, kEffectCount> on{};

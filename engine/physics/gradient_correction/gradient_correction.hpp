@@ -4,7 +4,9 @@
 //   M_i = -sum_j V_j x_ij (x) g_ij          (the identity inside a full support)
 // and stores its inverse. The velocity gradient then uses L_i M_i^-1, exact for linear fields
 // at free surfaces too, and the momentum, energy and continuity sums use the antisymmetric
-// g~_ij = (M_i^-1 + M_j^-1) g_ij / 2, so momentum stays exactly conserved.
+// g~_ij = (M_i^-1 + M_j^-1) g_ij / 2, so momentum stays exactly conserved. The corrected
+// formulation (engine/physics/formulation.hpp) implies the effect: it takes the same moments
+// and the same corrected velocity gradient, and its continuity from that gradient's trace.
 #pragma once
 
 #include <array>
@@ -57,6 +59,17 @@ void invert_moment(std::array<Real*, symmetric_components<D>> m, Index i) {
 // summed by a pass before the rates (Simulation), the corrected pair gradient is RatePair's.
 struct GradientCorrectionHooks {
   static constexpr Effect effect = Effect::gradient_correction;
+  // The corrected formulation's continuity, drho_i = -rho_i tr(L_i M_i^-1), before the rate
+  // factor scales it: the same divergence the stress rate sees.
+  template <int D>
+  static void pair_sums(const StepView<D>& s, Index i) {
+    if (s.formulation != Formulation::corrected) return;
+    Real divergence = 0;
+    for (int p = 0; p < D; ++p)
+      for (int q = 0; q < D; ++q)
+        divergence += s.velocity_gradient[p * D + q][i] * s.gradient_moment[sym_index<D>(q, p)][i];
+    s.drho[i] = -s.rhoh[i] * divergence;
+  }
   template <int D>
   static void velocity_gradient(const StepView<D>& s, Index i, Mat<D>& l) {
     Mat<D> inverse;
@@ -69,6 +82,16 @@ struct GradientCorrectionHooks {
 
 inline constexpr Field kGradientCorrectionFields[] = {Field::gradient_moment};
 
+inline constexpr KeySpec kFormulationKeys[] = {
+    {.table = "physics",
+     .name = "formulation",
+     .kind = KeyKind::choice,
+     .fallback = "\"paper\"",
+     .help = "`paper`: the source's pair force; `corrected`: Bonet-Lok's corrected gradients, "
+             "conserving angular momentum at free faces (implies `gradient_correction`)",
+     .choices = "paper, corrected"},
+};
+
 inline constexpr ModuleInfo kGradientCorrectionModule{
     .effect = Effect::gradient_correction,
     .name = "gradient_correction",
@@ -76,7 +99,7 @@ inline constexpr ModuleInfo kGradientCorrectionModule{
         "velocity gradient normalised by the kernel moment matrix (Randles-Libersky), exact "
         "for linear fields at free surfaces",
     .fields = kGradientCorrectionFields,
-    .keys = {},
+    .keys = kFormulationKeys,
     .phase = std::nullopt,
 };
 

@@ -3,7 +3,9 @@
 // of pair_terms.hpp and DESIGN.md 1.2, 1.3 and 1.5: continuity, momentum with the artificial
 // viscosity and the artificial stress, energy, velocity gradient, with the coupling that acts
 // per pair (pairwise) and without one (none; the paper coupling scales a particle's sums
-// after them), with and without the gradient correction's G~ = (M_i + M_j) / 2 G_ij. The reference
+// after them), with and without the gradient correction's G~ = (M_i + M_j) / 2 G_ij, and the
+// corrected formulation's (V_j / rho_i) (Q_i + Q_j - rho_i rho_j (Pi I - R f^n)) G_ij with
+// Q = sigma M (engine/physics/formulation.hpp), which has no continuity pair term. The reference
 // shares nothing with RatePair but the inputs: its own cubic spline, every ordered pair (i, j), j
 // != i, summed from particle i's side only, in index order, with no cut-off test (the kernel and
 // its gradient are zero from 2h on, and zero from a coincident partner). So the traversal's pairs,
@@ -70,7 +72,8 @@ struct Inputs {
   std::vector<Vec<D>> v;
   std::vector<Mat<D>> S, R;  // sigma / rho^2 and the artificial stress, per particle
   std::vector<Mat<D>> M;     // the inverse moment of the gradient correction
-  std::vector<Real> rho, c, eta, volume;
+  std::vector<Mat<D>> Q;     // sigma M, the corrected formulation's stress
+  std::vector<Real> rho, c, eta, volume, inverse_density;
   std::vector<std::vector<Real>> columns;  // the same, one array per component
 
   Inputs() {
@@ -106,8 +109,10 @@ struct Inputs {
       eta.push_back(i % 5 == 0 ? 0 : unit(rng));  // some failed, the rest part way
       mass[i] = 10 * (1 + 0.1 * u(rng));
       volume.push_back(mass[i] / rho[i]);
+      inverse_density.push_back(1 / rho[i]);
+      Q.push_back(S[i] * (rho[i] * rho[i]) * M[i]);
     }
-    columns.assign(D + 3 * NS, std::vector<Real>(n));
+    columns.assign(D + 3 * NS + D * D, std::vector<Real>(n));
     for (Index i = 0; i < n; ++i) {
       for (int k = 0; k < D; ++k)
         columns[k][i] = v[i][k];
@@ -117,6 +122,9 @@ struct Inputs {
           columns[D + NS + sym_index<D>(p, q)][i] = R[i](p, q);
           columns[D + 2 * NS + sym_index<D>(p, q)][i] = M[i](p, q);
         }
+      for (int p = 0; p < D; ++p)
+        for (int q = 0; q < D; ++q)
+          columns[D + 3 * NS + p * D + q][i] = Q[i](p, q);
     }
   }
 
@@ -132,8 +140,11 @@ struct Inputs {
       d.artificial_stress[k] = columns[D + NS + k].data();
       d.inverse_moment[k] = columns[D + 2 * NS + k].data();
     }
-    for (int k = 0; k < D * D; ++k)
+    for (int k = 0; k < D * D; ++k) {
       d.velocity_gradient[k] = rates[1 + D + k].data();
+      d.corrected_stress[k] = columns[D + 3 * NS + k].data();
+    }
+    d.inverse_density = inverse_density.data();
     d.rho = rho.data();
     d.mass = store.real(Field::mass).data();
     d.volume = volume.data();
@@ -175,27 +186,33 @@ Rates<D> all_pairs(const Inputs<D>& in, Rates<D>& scale, std::size_t& pairs_with
       const Vec<D> G = coupling * kernel_gradient<D>(xij);
       // The conservative sums take the corrected G~ = (M_i + M_j) / 2 G_ij, the velocity
       // gradient the plain G (corrected per particle afterwards).
-      const Vec<D> Gc = Terms::gradient_correction ? Vec<D>(0.5 * (in.M[i] + in.M[j]) * G) : G;
-      // The momentum's tensor: S_i + S_j - Pi_ij I + (R_i + R_j) f_ij^n.
-      Mat<D> A = in.S[i] + in.S[j];
+      const Vec<D> Gc = Terms::mean_corrected ? Vec<D>(0.5 * (in.M[i] + in.M[j]) * G) : G;
+      // The momentum's tensor: S_i + S_j - Pi_ij I + (R_i + R_j) f_ij^n, or the corrected
+      // formulation's Q_i + Q_j - rho_i rho_j (Pi_ij I - (R_i + R_j) f_ij^n), with its
+      // weight m_j or V_j / rho_i.
+      const bool corrected = Terms::corrected;
+      const Real densities = corrected ? in.rho[i] * in.rho[j] : 1;
+      Mat<D> A = corrected ? Mat<D>(in.Q[i] + in.Q[j]) : Mat<D>(in.S[i] + in.S[j]);
       if (Terms::viscosity && vij.dot(xij) < 0) {
         const Real mu = kH * vij.dot(xij) / (r2 + 0.01 * kH * kH);
         const Real c = (in.c[i] + in.c[j]) / 2, rho = (in.rho[i] + in.rho[j]) / 2;
         const Real Pi = (-kAlpha * c * mu + kBeta * mu * mu) / rho;
-        A -= Pi * Mat<D>::Identity();
+        A -= densities * Pi * Mat<D>::Identity();
       }
       if (Terms::artificial_stress)
-        A += (in.R[i] + in.R[j]) * std::pow(kernel<D>(r) / kernel<D>(kDx), kStressExponent);
-      add(0, i, mass[j] * vij.dot(Gc));
-      const Vec<D> AG = A * Gc;
+        A += densities * (in.R[i] + in.R[j]) *
+             std::pow(kernel<D>(r) / kernel<D>(kDx), kStressExponent);
+      const Real weight = corrected ? in.volume[j] / in.rho[i] : mass[j];
+      if (!corrected) add(0, i, mass[j] * vij.dot(Gc));
+      const Vec<D> AG = A * (corrected ? G : Gc);
       for (int k = 0; k < D; ++k)
-        add(1 + k, i, mass[j] * AG[k]);
+        add(1 + k, i, weight * AG[k]);
       for (int a = 0; a < D; ++a)
         for (int b = 0; b < D; ++b)
           add(1 + D + a * D + b, i, -(mass[j] / in.rho[j]) * vij[a] * G[b]);
       // The energy takes the momentum's tensor, the "..." of pair_terms.hpp's header included:
       // A : (v_ij (x) G_ij) = v_ij . (A G_ij).
-      if (Terms::energy) add(1 + D + D * D, i, -Real(0.5) * mass[j] * vij.dot(AG));
+      if (Terms::energy) add(1 + D + D * D, i, -Real(0.5) * weight * vij.dot(AG));
     }
   return out;
 }
@@ -214,7 +231,7 @@ void check_against_all_pairs() {
                       5 * in.store.size()));  // 17 partners a particle on average in 2D, 39 in 3D
   for (int r = 0; r < kRateCount<D>; ++r) {
     INFO("rate " << r << " (drho, acceleration, velocity gradient row by row, de)");
-    if (r == kRateCount<D> - 1 && !Terms::energy) {
+    if ((r == kRateCount<D> - 1 && !Terms::energy) || (r == 0 && Terms::corrected)) {
       for (Real value : rates[r])
         REQUIRE(value == 0);
       continue;
@@ -242,27 +259,45 @@ void check_against_all_pairs() {
 TEMPLATE_TEST_CASE_SIG("RatePair through the traversal equals an all-pairs evaluation",
                        "[physics][pairs]", ((int D), D), 2, 3) {
   SECTION("no viscosity") {
-    check_against_all_pairs<D, PairTerms<false, false, false, Coupling::none, false>>();
+    check_against_all_pairs<D,
+                            PairTerms<false, false, false, Coupling::none, PairGradient::plain>>();
   }
   SECTION("viscosity") {
-    check_against_all_pairs<D, PairTerms<true, false, false, Coupling::none, false>>();
+    check_against_all_pairs<D,
+                            PairTerms<true, false, false, Coupling::none, PairGradient::plain>>();
   }
   SECTION("energy") {
-    check_against_all_pairs<D, PairTerms<false, false, true, Coupling::none, false>>();
+    check_against_all_pairs<D,
+                            PairTerms<false, false, true, Coupling::none, PairGradient::plain>>();
   }
   SECTION("viscosity and energy") {
-    check_against_all_pairs<D, PairTerms<true, false, true, Coupling::none, false>>();
+    check_against_all_pairs<D, PairTerms<true, false, true, Coupling::none, PairGradient::plain>>();
   }
   SECTION("artificial stress") {
-    check_against_all_pairs<D, PairTerms<false, true, false, Coupling::none, false>>();
+    check_against_all_pairs<D,
+                            PairTerms<false, true, false, Coupling::none, PairGradient::plain>>();
   }
   SECTION("artificial stress, viscosity and energy") {
-    check_against_all_pairs<D, PairTerms<true, true, true, Coupling::none, false>>();
+    check_against_all_pairs<D, PairTerms<true, true, true, Coupling::none, PairGradient::plain>>();
   }
   SECTION("gradient correction, viscosity and energy") {
-    check_against_all_pairs<D, PairTerms<true, false, true, Coupling::none, true>>();
+    check_against_all_pairs<
+        D, PairTerms<true, false, true, Coupling::none, PairGradient::mean_corrected>>();
   }
   SECTION("pairwise coupling, every term") {
-    check_against_all_pairs<D, PairTerms<true, true, true, Coupling::pairwise, true>>();
+    check_against_all_pairs<
+        D, PairTerms<true, true, true, Coupling::pairwise, PairGradient::mean_corrected>>();
+  }
+  SECTION("corrected formulation") {
+    check_against_all_pairs<
+        D, PairTerms<false, false, false, Coupling::none, PairGradient::corrected>>();
+  }
+  SECTION("corrected formulation, viscosity and energy") {
+    check_against_all_pairs<
+        D, PairTerms<true, false, true, Coupling::none, PairGradient::corrected>>();
+  }
+  SECTION("corrected formulation, pairwise coupling, every term") {
+    check_against_all_pairs<
+        D, PairTerms<true, true, true, Coupling::pairwise, PairGradient::corrected>>();
   }
 }

@@ -25,8 +25,9 @@ constexpr Real kDx = 0.1, kH = 1.3 * kDx;
 struct PairInputs {
   ParticleStore<2> store = test::lattice<2>(30, kDx, 0.3, 5);
   CellGrid<2> grid;
-  std::vector<std::vector<Real>> inputs;  // v (2), S (3), rho, c, volume, eta, M^-1 (3)
-  std::vector<std::vector<Real>> rates;   // drho, acceleration (2), L (4), de
+  // v (2), S (3), rho, c, volume, eta, M^-1 (3), Q = sigma M^-1 (4), 1 / rho
+  std::vector<std::vector<Real>> inputs;
+  std::vector<std::vector<Real>> rates;  // drho, acceleration (2), L (4), de
 
   PairInputs() {
     // Two coincident particles and one at almost exactly the support's radius.
@@ -37,7 +38,7 @@ struct PairInputs {
     std::mt19937 rng(3);
     std::uniform_real_distribution<Real> u(-1, 1);
     const Index n = store.size();
-    inputs.assign(12, std::vector<Real>(n));
+    inputs.assign(17, std::vector<Real>(n));
     for (Index i = 0; i < n; ++i) {
       for (int k = 0; k < 2; ++k)
         inputs[k][i] = u(rng);  // v, m/s
@@ -51,6 +52,10 @@ struct PairInputs {
       inputs[9][i] = 1 + 0.2 * u(rng);
       inputs[10][i] = 1 + 0.2 * u(rng);
       inputs[11][i] = 0.2 * u(rng);
+      // Q of the size of S rho^2, not symmetric.
+      for (int k = 12; k < 16; ++k)
+        inputs[k][i] = 1e5 * u(rng);
+      inputs[16][i] = 1 / inputs[5][i];
     }
     auto mass = store.real(Field::mass);
     for (Index i = 0; i < n; ++i)
@@ -72,6 +77,9 @@ struct PairInputs {
     d.eta = inputs[8].data();
     for (int k = 0; k < 3; ++k)
       d.inverse_moment[k] = inputs[9 + k].data();
+    for (int k = 0; k < 4; ++k)
+      d.corrected_stress[k] = inputs[12 + k].data();
+    d.inverse_density = inputs[16].data();
     d.mass = store.real(Field::mass).data();
     d.drho = rates[0].data();
     for (int k = 0; k < 4; ++k)
@@ -106,7 +114,7 @@ void check_lanes_against_pairs() {
     Real scale = 0;
     for (Real v : reference[r])
       scale = std::max(scale, std::abs(v));
-    if (r == 7 && !Terms::energy) {
+    if ((r == 7 && !Terms::energy) || (r == 0 && Terms::corrected)) {
       REQUIRE(scale == 0);
       continue;
     }
@@ -129,7 +137,7 @@ void check_lanes_against_pairs() {
 
 TEST_CASE("a particle's eight lane sums are added across the lanes, each to its own",
           "[physics][pairs]") {
-  using Lanes = RatePairLanes<PairTerms<true, false, false, Coupling::none, false>>;
+  using Lanes = RatePairLanes<PairTerms<true, false, false, Coupling::none, PairGradient::plain>>;
   Lanes::V s[8];
   for (int m = 0; m < 8; ++m)
     for (int lane = 0; lane < 8; ++lane)
@@ -141,25 +149,37 @@ TEST_CASE("a particle's eight lane sums are added across the lanes, each to its 
 
 TEST_CASE("pair terms in vector lanes equal the one-pair-at-a-time terms", "[physics][pairs]") {
   SECTION("viscosity") {
-    check_lanes_against_pairs<PairTerms<true, false, false, Coupling::none, false>>();
+    check_lanes_against_pairs<PairTerms<true, false, false, Coupling::none, PairGradient::plain>>();
   }
   SECTION("no viscosity") {
-    check_lanes_against_pairs<PairTerms<false, false, false, Coupling::none, false>>();
+    check_lanes_against_pairs<
+        PairTerms<false, false, false, Coupling::none, PairGradient::plain>>();
   }
   SECTION("viscosity and energy") {
-    check_lanes_against_pairs<PairTerms<true, false, true, Coupling::none, false>>();
+    check_lanes_against_pairs<PairTerms<true, false, true, Coupling::none, PairGradient::plain>>();
   }
   SECTION("energy") {
-    check_lanes_against_pairs<PairTerms<false, false, true, Coupling::none, false>>();
+    check_lanes_against_pairs<PairTerms<false, false, true, Coupling::none, PairGradient::plain>>();
   }
   SECTION("pairwise coupling") {
-    check_lanes_against_pairs<PairTerms<true, false, true, Coupling::pairwise, false>>();
+    check_lanes_against_pairs<
+        PairTerms<true, false, true, Coupling::pairwise, PairGradient::plain>>();
   }
   SECTION("gradient correction") {
-    check_lanes_against_pairs<PairTerms<true, false, true, Coupling::none, true>>();
+    check_lanes_against_pairs<
+        PairTerms<true, false, true, Coupling::none, PairGradient::mean_corrected>>();
+  }
+  SECTION("corrected formulation") {
+    check_lanes_against_pairs<
+        PairTerms<true, false, true, Coupling::none, PairGradient::corrected>>();
+  }
+  SECTION("corrected formulation, pairwise coupling") {
+    check_lanes_against_pairs<
+        PairTerms<true, false, true, Coupling::pairwise, PairGradient::corrected>>();
   }
   SECTION("all the lanes take") {
-    check_lanes_against_pairs<PairTerms<true, false, true, Coupling::pairwise, true>>();
+    check_lanes_against_pairs<
+        PairTerms<true, false, true, Coupling::pairwise, PairGradient::mean_corrected>>();
   }
 }
 

@@ -53,6 +53,9 @@ target_include_directories(iksph_verification_tests PRIVATE ${PROJECT_SOURCE_DIR
 target_compile_definitions(iksph_verification_tests PRIVATE IKSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(iksph_verification_tests PRIVATE iksph_engine iksph_test_main Catch2::Catch2)
 catch_discover_tests(iksph_verification_tests EXTRA_ARGS --warn NoTests PROPERTIES LABELS verification)
+# The long checks, hidden from the default run (Catch's "[.]"): `ctest --test-dir build/release -L long`.
+add_test(NAME long_checks COMMAND iksph_verification_tests "[long]")
+set_tests_properties(long_checks PROPERTIES LABELS long)
 
 # The real program on real scenes, reduced: `ctest -L cases`.
 add_test(NAME cli_run_check_and_refusals
@@ -68,6 +71,14 @@ set_tests_properties(cli_reliability PROPERTIES LABELS cases)
 add_test(NAME crack_plate_against_fe
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_crack_plate_fe.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(crack_plate_against_fe PROPERTIES LABELS verification)
+# The plate with a hole under uniaxial load, both formulations (issue #17), a few s; and at
+# twice the resolution, about a minute: a long check.
+add_test(NAME plate_hole_against_fe
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_plate_hole_fe.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
+set_tests_properties(plate_hole_against_fe PROPERTIES LABELS verification)
+add_test(NAME plate_hole_against_fe_fine
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_plate_hole_fe.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR} --fine)
+set_tests_properties(plate_hole_against_fe_fine PROPERTIES LABELS long)
 # The reduced pit with walls against the source's findings it reproduces (issue 6), a few s.
 add_test(NAME pit_findings
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_pit_findings.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})

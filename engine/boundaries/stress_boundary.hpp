@@ -36,8 +36,8 @@ inline constexpr KeySpec kStressBoundaryKeys[] = {
      .kind = KeyKind::table,
      .fallback = kOptional,
      .unit = "Pa",
-     .help = "the state a `stress_boundary` body is reset to: `pressure` or "
-             "`geostatic` (required for that role)",
+     .help = "the state a `stress_boundary` body is reset to: `pressure`, `geostatic` or "
+             "`sigma` (required for that role)",
      .default_note = "required for `stress_boundary`"},
     {.table = "bodies.stress",
      .name = "pressure",
@@ -51,6 +51,14 @@ inline constexpr KeySpec kStressBoundaryKeys[] = {
      .kind = KeyKind::boolean,
      .fallback = "false",
      .help = "the `[geostatic]` profile instead of a pressure"},
+    {.table = "bodies.stress",
+     .name = "sigma",
+     .kind = KeyKind::vector,
+     .fallback = kOptional,
+     .unit = "Pa",
+     .help = "a uniform total stress instead, tension positive: [xx, yy, xy] in 2D (plane "
+             "strain: zz = nu (xx + yy)), [xx, yy, zz, xy, yz, zx] in 3D",
+     .default_note = "or this"},
     {.table = "bodies",
      .name = "surround",
      .kind = KeyKind::table,
@@ -92,6 +100,15 @@ inline constexpr KeySpec kStressBoundaryKeys[] = {
      .kind = KeyKind::boolean,
      .fallback = "false",
      .help = "the layers held at the `[geostatic]` profile instead"},
+    {.table = "bodies.surround",
+     .name = "sigma",
+     .kind = KeyKind::vector,
+     .fallback = kOptional,
+     .unit = "Pa",
+     .help = "the layers held at a uniform total stress instead, tension positive: [xx, yy, "
+             "xy] in 2D (zz = nu (xx + yy)), [xx, yy, zz, xy, yz, zx] in 3D; e.g. a uniaxial "
+             "load",
+     .default_note = "or this"},
 };
 
 inline constexpr ModuleInfo kStressBoundaryModule{

@@ -2,6 +2,8 @@
 // geostatic profile, and writing a total stress into a particle's density and deviator.
 #pragma once
 
+#include <vector>
+
 #include "engine/core/error.hpp"
 #include "engine/core/tensor.hpp"
 #include "engine/materials/model_registry.hpp"
@@ -28,6 +30,26 @@ Mat3 geostatic_stress(Real depth, Real density, Real gravity, Real k0, Real nu) 
 
 inline Mat3 confining_stress(Real pressure) {
   return -pressure * Mat3::Identity();
+}
+
+// A total stress from its components, tension positive: [xx, yy, xy] in 2D with the plane
+// strain sigma_zz = nu (xx + yy) of an elastic body, [xx, yy, zz, xy, yz, zx] in 3D.
+template <int D>
+Mat3 stress_from_components(const std::vector<double>& c, Real nu) {
+  Mat3 s = Mat3::Zero();
+  if constexpr (D == 2) {
+    s(0, 0) = c[0];
+    s(1, 1) = c[1];
+    s(0, 1) = s(1, 0) = c[2];
+    s(2, 2) = nu * (c[0] + c[1]);
+  } else {
+    for (int k = 0; k < 3; ++k)
+      s(k, k) = c[k];
+    s(0, 1) = s(1, 0) = c[3];
+    s(1, 2) = s(2, 1) = c[4];
+    s(2, 0) = s(0, 2) = c[5];
+  }
+  return s;
 }
 
 // The density and deviatoric stress that give the total stress sigma with the material's

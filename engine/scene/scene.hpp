@@ -32,7 +32,8 @@ struct CantileverMode {
 // or the scene's geostatic profile.
 struct SceneStress {
   bool geostatic = false;
-  double pressure = 0;  // Pa
+  double pressure = 0;        // Pa
+  std::vector<double> sigma;  // Pa, tension positive, components (stress_state.hpp); or empty
 };
 
 // The geostatic profile (DESIGN.md 1.10): sigma_v = -density g (surface - y), sigma_h = K0

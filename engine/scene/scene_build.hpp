@@ -146,7 +146,9 @@ void apply_initial_stress(ParticleStore<D>& store, const Scene& scene) {
       }
       if (b.stress) {
         const Mat3 sigma = b.stress->geostatic ? scene_geostatic_stress<D>(scene, m, height)
-                                               : confining_stress(b.stress->pressure);
+                           : !b.stress->sigma.empty()
+                               ? stress_from_components<D>(b.stress->sigma, m.poisson_ratio)
+                               : confining_stress(b.stress->pressure);
         store_deviatoric<D>(sigma, tau);
         for (int k = 0; k < ND; ++k)
           store.real(Field::prescribed_stress, k)[i] = tau[k];

@@ -102,8 +102,11 @@ SceneStress read_stress(const TomlReader& owner, const TomlReader& st, KeySpecs 
   SceneStress stress;
   stress.geostatic = st.boolean(key(keys, "geostatic"));
   if (st.has("pressure")) stress.pressure = st.number(key(keys, "pressure"));
-  if (stress.geostatic == st.has("pressure"))
-    owner.fail(name, "give either pressure = P (Pa, compression positive) or geostatic = true");
+  if (st.has("sigma")) stress.sigma = st.vector(key(keys, "sigma"), scene.dimension == 2 ? 3 : 6);
+  if (int(stress.geostatic) + int(st.has("pressure")) + int(st.has("sigma")) != 1)
+    owner.fail(name,
+               "give one of pressure = P (Pa, compression positive), geostatic = true or sigma = "
+               "[xx, yy, xy] (Pa, tension positive; [xx, yy, zz, xy, yz, zx] in 3D)");
   if (stress.geostatic && !scene.geostatic)
     owner.fail(name, "geostatic = true needs the scene's [geostatic] table");
   return stress;

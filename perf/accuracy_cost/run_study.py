@@ -2,14 +2,17 @@
 """What accuracy costs in time: the verification cases with exact answers, and the crack plate
 against its finite-element reference, run with one accuracy setting changed at a time.
 
-usage: run_study.py IKSPH_BINARY OUT_DIR [--quick] [--float FLOAT_BINARY]
+usage: run_study.py IKSPH_BINARY OUT_DIR [--quick] [--float FLOAT_BINARY] [--only VARIED,...]
+                    [--merge CSV]
 
 For each run: the error against the reference and the wall time of `iksph run` on one thread.
 Writes OUT_DIR/accuracy_cost.csv and OUT_DIR/accuracy_cost.png (error against time, log-log,
 each case's Pareto front joined), and prints the observed convergence orders. --quick runs
 the coarsest levels only (a smoke test of the script itself). --float names a build that
 computes in float (`cmake --preset release-float && cmake --build --preset release-float`):
-each case's spacing levels are run with it too.
+each case's spacing levels are run with it too. --only runs the named dimensions alone
+(e.g. `--only formulation`); --merge keeps the rows of an earlier CSV that this run does not
+redo, so that one dimension can be added to a study without running it all again.
 
 Cases and their errors (each is relative, so the cases share one axis):
 - geostatic: cases/geostatic_column.toml. RMS of sigma_yy - (-rho g depth) over the particles
@@ -25,8 +28,13 @@ Cases and their errors (each is relative, so the cases share one axis):
   more than 0.15 m from both tips, on the lines through the tips and along the normal.
   Reference: CalculiX (cases/reference/crack_plate). Spacing is not varied: the profile reader
   and the smoothed reference are for dx = 0.01.
+- plate_hole: cases/plate_hole.toml, a = 10 and 20 dx. The hoop stress of the first row's
+  particles at the hole's poles against the FE value at their points
+  (tests/verification/compare_plate_hole.py). Reference: CalculiX (cases/reference/plate_hole).
 Settings varied, one at a time from each scene's own: spacing (three levels), h/dx (1.2,
-1.5, 2.0), the CFL number (0.1, 0.2, 0.3); and, with --float, the precision.
+1.5, 2.0), the CFL number (0.1, 0.2, 0.3), the formulation (`corrected` at each spacing; the
+cantilever with `hourglass` in place of the artificial stress, which it needs with it,
+cases/README.md); and, with --float, the precision.
 """
 import csv
 import json
@@ -126,33 +134,49 @@ def crack_plate_error(out, spacing, ratio):
     return worst
 
 
+def plate_hole_error(out, spacing, ratio):
+    import compare_plate_hole as ph
+    result = ph.compare(out, os.path.join(ROOT, "cases", "reference", "plate_hole"), spacing)
+    if result is None:
+        raise RuntimeError(f"{out}: not the plate's first-row particles")
+    return abs(result["point"]["pole"]["error"])
+
+
 CASES = {
     # case: scene, its spacing, levels of spacing, error function, extra overrides per spacing
     "geostatic": ("geostatic_column.toml", 0.02, [0.04, 0.02, 0.01], geostatic_error),
     "wave": ("elastic_bar.toml", 0.01, [0.01, 0.005, 0.0025], wave_error),
     "cantilever": ("cantilever_plate.toml", 0.002, [0.004, 0.002, 0.001], cantilever_error),
     "crack_plate": ("crack_plate.toml", 0.01, [], crack_plate_error),
+    "plate_hole": ("plate_hole.toml", 0.01, [0.01, 0.005], plate_hole_error),
 }
 RATIOS = [1.2, 1.5, 2.0]
 CFLS = [0.1, 0.2, 0.3]
 DEFAULT_RATIO, DEFAULT_CFL = 1.3, 0.3
 
 
-def variants(case, quick, with_float):
+def variants(case, quick, with_float, only):
     scene, spacing, spacings, _ = CASES[case]
     out = [("default", spacing, DEFAULT_RATIO, DEFAULT_CFL)]
     out += [("spacing", s, DEFAULT_RATIO, DEFAULT_CFL) for s in spacings if s != spacing]
     out += [("h/dx", spacing, r, DEFAULT_CFL) for r in RATIOS]
     out += [("cfl", spacing, DEFAULT_RATIO, c) for c in CFLS if c != DEFAULT_CFL]
+    out += [("formulation", s, DEFAULT_RATIO, DEFAULT_CFL) for s in (spacings or [spacing])]
     if with_float:
         out += [("float", s, DEFAULT_RATIO, DEFAULT_CFL) for s in (spacings or [spacing])]
+    if only:
+        out = [v for v in out if v[0] in only]
     if quick:
         out = [v for v in out if v[1] >= spacing][:2] + [v for v in out if v[0] == "float"][:1]
     return out
 
 
-def overrides_for(case, spacing, ratio, cfl):
+def overrides_for(case, spacing, ratio, cfl, varied):
     o = [f"scene.spacing={spacing}", f"scene.smoothing_ratio={ratio}", f"time_step.cfl={cfl}"]
+    if varied == "formulation":
+        o.append("physics.formulation=corrected")
+        if case == "cantilever":
+            o.append('scene.effects=["viscosity","hourglass"]')
     if case == "wave":
         # A wall at least one support thick at h/dx = 2 (4 dx) for every spacing studied.
         o.append("bodies.wall.box.lower=[-0.045, 0.0]")
@@ -181,49 +205,59 @@ def order(rows, key):
 
 
 def figure(rows, path):
+    """One panel per case: error against time, the Pareto front joined, each point labelled."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(7, 5))
-    markers = {"default": "o", "spacing": "s", "h/dx": "^", "cfl": "v", "float": "x"}
-    for colour, case in zip(("C0", "C1", "C2", "C3"), CASES):
+    cases = [c for c in CASES if any(r["case"] == c for r in rows)]
+    columns = 3
+    lines = (len(cases) + columns - 1) // columns
+    fig, axes = plt.subplots(lines, columns, figsize=(5 * columns, 4.2 * lines), squeeze=False)
+    markers = {"default": "o", "spacing": "s", "h/dx": "^", "cfl": "v", "float": "x",
+               "formulation": "D"}
+    colours = {"default": "k", "spacing": "C0", "h/dx": "C1", "cfl": "C2", "float": "C3",
+               "formulation": "C4"}
+    for ax, case in zip(axes.flat, cases):
         mine = [r for r in rows if r["case"] == case]
-        if not mine:
-            continue
         front = sorted((mine[k] for k in pareto(mine)), key=lambda r: r["seconds"])
-        ax.plot([r["seconds"] for r in front], [r["error"] for r in front], "-", color=colour,
-                alpha=0.5, label=f"{case}: Pareto front")
-        for r in mine:
-            ax.plot(r["seconds"], r["error"], markers[r["varied"]], color=colour)
-            ax.annotate(r["label"], (r["seconds"], r["error"]), fontsize=7,
-                        textcoords="offset points", xytext=(4, 2))
-    for varied, m in markers.items():
-        ax.plot([], [], m, color="grey", label=f"varied: {varied}")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("wall time, 1 thread (s)")
-    ax.set_ylabel("relative error against the reference")
-    ax.set_title("What accuracy costs in time")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+        ax.plot([r["seconds"] for r in front], [r["error"] for r in front], "-", color="grey",
+                alpha=0.5, label="Pareto front")
+        for k, r in enumerate(sorted(mine, key=lambda r: (r["seconds"], r["error"]))):
+            ax.plot(r["seconds"], r["error"], markers[r["varied"]], color=colours[r["varied"]])
+            # Labels alternate above and below their point, so that neighbours do not collide.
+            ax.annotate(r["label"], (r["seconds"], r["error"]), fontsize=6.5,
+                        textcoords="offset points", xytext=(4, 6 if k % 2 == 0 else -10))
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_title(case)
+        ax.set_xlabel("wall time, 1 thread (s)")
+        ax.set_ylabel("relative error")
+        ax.grid(True, which="both", alpha=0.3)
+    for ax in axes.flat[len(cases):]:
+        ax.axis("off")
+    handles = [plt.Line2D([], [], marker=m, linestyle="", color=colours[v], label=f"varied: {v}")
+               for v, m in markers.items()]
+    fig.legend(handles=handles, loc="lower right", fontsize=8)
+    fig.suptitle("What accuracy costs in time")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=110)
 
 
-def main(binary, out_dir, quick, float_binary):
+def main(binary, out_dir, quick, float_binary, only, merge):
     os.makedirs(out_dir, exist_ok=True)
     rows = []
     for case in CASES:
         scene, _, _, error_of = CASES[case]
-        for varied, spacing, ratio, cfl in variants(case, quick, float_binary is not None):
+        for varied, spacing, ratio, cfl in variants(case, quick, float_binary is not None, only):
             chosen = float_binary if varied == "float" else binary
             with tempfile.TemporaryDirectory() as work:
                 run_dir = os.path.join(work, "run")
-                seconds, summary = run(chosen, scene, overrides_for(case, spacing, ratio, cfl),
-                                       run_dir)
+                seconds, summary = run(chosen, scene,
+                                       overrides_for(case, spacing, ratio, cfl, varied), run_dir)
                 error = error_of(run_dir, spacing, ratio)
             label = {"default": "default", "spacing": f"dx {spacing}", "h/dx": f"h/dx {ratio}",
-                     "cfl": f"CFL {cfl}", "float": f"float dx {spacing}"}[varied]
+                     "cfl": f"CFL {cfl}", "float": f"float dx {spacing}",
+                     "formulation": f"corrected dx {spacing}"}[varied]
             row = {"case": case, "varied": varied, "label": label,
                    "precision": summary.get("precision", "double"), "spacing": spacing,
                    "h_over_dx": ratio, "cfl": cfl, "particles": summary["particles"],
@@ -232,6 +266,16 @@ def main(binary, out_dir, quick, float_binary):
             rows.append(row)
             print(f"{case:12s} {label:12s} {summary['particles']:7d} particles "
                   f"{summary['steps']:6d} steps {seconds:8.2f} s  error {error:.3e}", flush=True)
+    if merge:
+        redone = {(r["case"], r["label"]) for r in rows}
+        with open(merge) as f:
+            kept = [r for r in csv.DictReader(f) if (r["case"], r["label"]) not in redone]
+        for r in kept:
+            for key in ("spacing", "h_over_dx", "cfl", "dt", "seconds", "error"):
+                r[key] = float(r[key])
+            for key in ("particles", "steps"):
+                r[key] = int(r[key])
+        rows = kept + rows
     with open(os.path.join(out_dir, "accuracy_cost.csv"), "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
@@ -258,4 +302,6 @@ if __name__ == "__main__":
         sys.exit(2)
     rest = sys.argv[3:]
     float_binary = rest[rest.index("--float") + 1] if "--float" in rest else None
-    sys.exit(main(sys.argv[1], sys.argv[2], "--quick" in rest, float_binary))
+    only = set(rest[rest.index("--only") + 1].split(",")) if "--only" in rest else None
+    merge = rest[rest.index("--merge") + 1] if "--merge" in rest else None
+    sys.exit(main(sys.argv[1], sys.argv[2], "--quick" in rest, float_binary, only, merge))

@@ -36,7 +36,8 @@ struct Cantilever {
   }
 
   // particles_across: rows through the thickness. The clamp is fixed particles over L/4.
-  static Simulation<2> make(int particles_across, Real tip_speed_fraction, EffectSet effects) {
+  static Simulation<2> make(int particles_across, Real tip_speed_fraction, EffectSet effects,
+                            Formulation formulation = Formulation::paper) {
     const Material m = material();
     const Real dx = thickness / particles_across;
     ParticleStore<2> store;
@@ -54,6 +55,7 @@ struct Cantilever {
     p.dx = dx;
     p.modules.set(kViscosityAlpha, 1);
     p.modules.set(kViscosityBeta, 1);
+    p.formulation = formulation;
     return Simulation<2>(std::move(store), {m}, effects, p);
   }
 };

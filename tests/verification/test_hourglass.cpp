@@ -180,12 +180,13 @@ namespace {
 
 // The pit's soil column of issue #17, cases/soil_column.toml (elastic, between rollers on a
 // fixed base, from the geostatic state, damped), with or without the control.
-Scene column_scene(bool hourglass, Real seconds) {
+Scene column_scene(bool hourglass, Real seconds, const std::string& formulation) {
   const std::string effects = hourglass ? R"(["gravity","damping","viscosity","hourglass"])"
                                         : R"(["gravity","damping","viscosity"])";
   return parse_scene_file(
       IKSPH_SOURCE_DIR "/cases/soil_column.toml",
-      {"scene.effects=" + effects, "stages.settle.time=" + std::to_string(seconds)});
+      {"scene.effects=" + effects, "stages.settle.time=" + std::to_string(seconds),
+       "physics.formulation=" + formulation});
 }
 
 struct ColumnEnd {
@@ -224,8 +225,8 @@ Real odd_even_amplitude(const Simulation<2>& sim) {
   return largest / sim.parameters().dx;
 }
 
-ColumnEnd settle_column(bool hourglass, Real seconds) {
-  Simulation<2> sim = build_simulation<2>(column_scene(hourglass, seconds));
+ColumnEnd settle_column(bool hourglass, Real seconds, const std::string& formulation) {
+  Simulation<2> sim = build_simulation<2>(column_scene(hourglass, seconds, formulation));
   sim.parameters().damped = true;
   const Real start = sim.energies().potential;
   while (sim.time() < seconds)
@@ -233,23 +234,37 @@ ColumnEnd settle_column(bool hourglass, Real seconds) {
   return {odd_even_amplitude(sim), sim.energies().kinetic, start - sim.energies().potential};
 }
 
-}  // namespace
-
-// 20 s as the issue asks; 10 s under IKSPH_TEST_QUICK (the sanitizer build), which is still
-// twice the time the mode takes to show (from about 5 s).
-TEST_CASE("hourglass: the pit's soil column comes to rest without the odd-even mode",
-          "[verification][hourglass]") {
-  const Real seconds = std::getenv("IKSPH_TEST_QUICK") ? 10 : 20;
-  const ColumnEnd off = settle_column(false, seconds), on = settle_column(true, seconds);
+// What the column must show after `seconds` in `formulation`, with and without the control.
+void check_column(const std::string& formulation, Real seconds) {
+  INFO("physics.formulation = " << formulation << ", " << seconds << " s");
+  const ColumnEnd off = settle_column(false, seconds, formulation),
+                  on = settle_column(true, seconds, formulation);
   INFO("without: odd-even " << off.odd_even << " dx, kinetic " << off.kinetic
                             << " J/m; with: " << on.odd_even << " dx, kinetic " << on.kinetic
                             << " J/m; gravity's work " << on.gravity_work << " J/m");
-  // Without the control the mode is there (measured 0.16 dx at 8 s, 0.2 dx at 20 s) and keeps
-  // the column moving (~75 J/m at 20 s against 1e-19 J/m with it).
+  // Without the control the mode is there (measured at 20 s: 0.195 dx and 68 J/m in the paper
+  // formulation, 0.189 dx and 64 J/m in the corrected one; 0.16 dx at 8 s) and keeps the
+  // column moving.
   CHECK(off.odd_even > 0.05);
   CHECK(off.kinetic > 1e-6 * off.gravity_work);
-  // The issue's bounds: below a thousandth of dx (measured 5e-4 dx, at the base's corners),
-  // and at rest to a millionth of the work gravity did.
+  // The issue's bounds: below a thousandth of dx (measured 5.0e-4 dx paper, 1.3e-4 dx
+  // corrected, at the base's corners), and at rest to a millionth of the work gravity did.
   CHECK(on.odd_even < 1e-3);
   CHECK(on.kinetic < 1e-6 * on.gravity_work);
+}
+
+}  // namespace
+
+// The paper formulation for 20 s as the issue asks (10 s under IKSPH_TEST_QUICK, the sanitizer
+// build: still twice the time the mode takes to show, from about 5 s); the corrected one for
+// 10 s here and the issue's 20 s in the long checks, to keep CI's time.
+TEST_CASE("hourglass: the pit's soil column comes to rest without the odd-even mode",
+          "[verification][hourglass]") {
+  const bool quick = std::getenv("IKSPH_TEST_QUICK") != nullptr;
+  check_column("paper", quick ? 10 : 20);
+  check_column("corrected", 10);
+}
+
+TEST_CASE("hourglass: the corrected formulation's soil column over 20 s", "[.][long]") {
+  check_column("corrected", 20);
 }

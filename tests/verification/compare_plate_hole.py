@@ -1,0 +1,134 @@
+#!/usr/bin/python3
+"""The SPH plate with a hole (cases/plate_hole.toml) against its CalculiX reference
+(cases/reference/plate_hole): the hoop stress sigma_tt of the particles of the first row at the
+hole's edge, where the stress concentrates (issue #17: free faces).
+
+usage: compare_plate_hole.py RUN_DIR REFERENCE_DIR DX [--within FRACTION]
+
+Each particle is compared with the finite-element stress at its own lattice point (the
+reference's fe_at_particles_dx*.csv); the displacements (some 1e-4 of the plate) are far below
+a spacing, so the nearest lattice point is the particle's. Reported, as fractions of the
+FE value there:
+- pole: the mean of the four particles nearest the hole's poles (0.25, 0.25 +- a), where
+  sigma_tt = sigma_xx is the compressive peak (FE -4.5 P there at dx 0.01, -4.8 P on the edge);
+- axis: the same on the load's axis (0.25 +- a, 0.25), sigma_tt = sigma_yy, in tension;
+- ring: the root mean square over the whole first row (r - a < dx) of the error in
+  sigma_tt, over the largest |sigma_tt| of the FE there;
+- the same three against the FE field as the particles would sample it (`smoothed`): the
+  Shepard kernel average sum_j W_ij sigma_FE(x_j) / sum_j W_ij over the lattice points j in
+  i's support (h = 1.3 dx). A particle next to a free face averages over a support that lies
+  on one side: this is the value an exact field gives there, and the part of the error that
+  the discretisation adds beyond it.
+With --within F the script exits 1 unless the pole's and the axis' errors are below F.
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "apps",
+                                "iksph"))
+from iksph_results import last_frame  # noqa: E402
+
+CENTRE = np.array([0.25, 0.25])
+RADIUS = 0.1
+
+
+def reference(reference_dir, dx):
+    with open(os.path.join(reference_dir, f"fe_at_particles_dx{dx}.csv")) as f:
+        rows = list(csv.DictReader(f))
+    xy = np.array([[float(r["x"]), float(r["y"])] for r in rows])
+    s = np.array([[float(r[k]) for k in ("sxx", "syy", "sxy")] for r in rows])
+    return xy, s
+
+
+def hoop(xy, s):
+    theta = np.arctan2(xy[:, 1] - CENTRE[1], xy[:, 0] - CENTRE[0])
+    c, n = np.cos(theta), np.sin(theta)
+    return s[:, 0] * n * n + s[:, 1] * c * c - 2 * s[:, 2] * n * c
+
+
+def kernel(r, h):
+    q = r / h
+    return np.where(q < 1, 2 / 3 - q * q + q ** 3 / 2, np.where(q < 2, (2 - q) ** 3 / 6, 0.0))
+
+
+def shepard(xy, s, at, h):
+    """sum_j W(x - x_j) s_j / sum_j W(x - x_j) at each point of `at`, over the points xy."""
+    out = np.empty((len(at), s.shape[1]))
+    for k, p in enumerate(at):
+        w = kernel(np.hypot(*(xy - p).T), h)
+        out[k] = w @ s / w.sum()
+    return out
+
+
+def edge_errors(at, first, sph_tt, fe_tt, dx):
+    """The pole's and the axis' four particles and the ring's RMS (module docstring)."""
+    out = {}
+    for name, axis in (("pole", 1), ("axis", 0)):
+        across = np.abs(at[:, 1 - axis] - CENTRE[1 - axis])
+        nearest = first & (across < dx)
+        if nearest.sum() != 4:
+            print(f"expected 4 first-row particles at the {name}, found {nearest.sum()}")
+            return None
+        sph, fe = sph_tt[nearest].mean(), fe_tt[nearest].mean()
+        out[name] = dict(sph_over_P=sph / 1e6, fe_over_P=fe / 1e6, error=(sph - fe) / abs(fe))
+    peak = np.abs(fe_tt[first]).max()
+    out["ring"] = dict(particles=int(first.sum()),
+                       rms_error=float(np.sqrt(np.mean((sph_tt[first] - fe_tt[first]) ** 2)) / peak))
+    return out
+
+
+def compare(run_dir, reference_dir, dx):
+    """{"point": ..., "smoothed": ...} as the module docstring says; None if the run's particles
+    at the pole or the axis are not the four expected."""
+    fe_xy, fe_s = reference(reference_dir, dx)
+    points, arrays = last_frame(run_dir)
+    plate = arrays["role"] == 0
+    xy = points[plate, :2]
+    stress = arrays["stress"][plate]  # Voigt xx yy zz xy yz zx
+    sph_s = stress[:, [0, 1, 3]]
+    # Each particle's lattice point: (k + 1/2) dx.
+    lattice = (np.floor(xy / dx) + 0.5) * dx
+    index = {(round(p[0] / dx * 2), round(p[1] / dx * 2)): k for k, p in enumerate(fe_xy)}
+    pairs = [(k, index[key]) for k, p in enumerate(lattice)
+             if (key := (round(p[0] / dx * 2), round(p[1] / dx * 2))) in index]
+    sph_k = np.array([a for a, _ in pairs])
+    fe_k = np.array([b for _, b in pairs])
+    at = fe_xy[fe_k]
+    sph_tt, fe_tt = hoop(at, sph_s[sph_k]), hoop(at, fe_s[fe_k])
+    r = np.hypot(*(at - CENTRE).T)
+    first = r - RADIUS < dx
+    smoothed_tt = hoop(at, shepard(fe_xy, fe_s, at, 1.3 * dx))
+    out = {}
+    for label, reference_tt in (("point", fe_tt), ("smoothed", smoothed_tt)):
+        out[label] = edge_errors(at, first, sph_tt, reference_tt, dx)
+        if out[label] is None:
+            return None
+    return out
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("run_dir")
+    parser.add_argument("reference_dir")
+    parser.add_argument("dx", type=float)
+    parser.add_argument("--within", type=float, default=None)
+    args = parser.parse_args()
+    out = compare(args.run_dir, args.reference_dir, args.dx)
+    if out is None:
+        return 2
+    print(json.dumps(out))
+    if args.within is not None:
+        worst = max(abs(out["point"]["pole"]["error"]), abs(out["point"]["axis"]["error"]))
+        if worst >= args.within:
+            print(f"edge error {worst:.3f} is not within {args.within}")
+            return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -12,6 +12,7 @@
 #include "engine/neighbours/pair_loop.hpp"
 #include "engine/physics/artificial_stress/artificial_stress.hpp"
 #include "engine/physics/gradient_correction/gradient_correction.hpp"
+#include "engine/physics/gradient_correction/moment_lanes.hpp"
 #include "engine/physics/hourglass/hourglass_lanes.hpp"
 #include "engine/physics/rate_terms.hpp"
 #include "engine/physics/stress_rate.hpp"
@@ -466,15 +467,14 @@ void Simulation<D>::mark_near_cracks() {
 template <int D>
 void Simulation<D>::compute_inverse_moments() {
   constexpr int NS = symmetric_components<D>;
-  MomentPair<D> pair{
-      {}, store_.real(Field::mass).data(), store_.real(Field::half_density).data(), kernel_};
+  MomentPair<D> pair{{}, volume_.data(), kernel_};
   std::array<Real*, NS> moment;
   for (int k = 0; k < NS; ++k) {
     auto c = store_.real(Field::gradient_moment, k);
     std::fill(c.begin(), c.end(), Real(0));
     moment[k] = pair.moment[k] = c.data();
   }
-  pairs_with(pair);
+  in_lanes_or_pairs<MomentLanesOf<D>>(pair);
   for_each_particle(store_.size(), [&](Index i) { invert_moment<D>(moment, i); });
 }
 
@@ -545,7 +545,7 @@ void Simulation<D>::add_hourglass_forces() {
   }
   for (int d = 0; d < D; ++d)
     moments.x0[d] = store_.real(Field::initial_position, d).data();
-  hourglass_pass<HourglassMomentLanesOf<D>>(moments);
+  in_lanes_or_pairs<HourglassMomentLanesOf<D>>(moments);
 
   const Real alpha = parameters_.modules.get(kHourglassStiffness);
   hourglass_stiffness_.resize(n);
@@ -567,15 +567,15 @@ void Simulation<D>::add_hourglass_forces() {
   forces.rho = store_.real(Field::half_density).data();
   forces.stiffness = hourglass_stiffness_.data();
   forces.material = moments.material;
-  hourglass_pass<HourglassForceLanesOf<D>>(forces);
+  in_lanes_or_pairs<HourglassForceLanesOf<D>>(forces);
 }
 
 // The lanes where the build and the scene allow them (2D, double, AVX-512, no cracks: the
 // crack filter takes pairs one by one), the batched pairs otherwise.
 template <int D>
 template <class Lanes, class Pairs>
-void Simulation<D>::hourglass_pass(const Pairs& pairs) {
-#if IKSPH_HOURGLASS_LANES
+void Simulation<D>::in_lanes_or_pairs(const Pairs& pairs) {
+#if IKSPH_EIGHT_CANDIDATES
   if constexpr (D == 2)
     if (cracks_.empty()) {
       for_each_pair(grid_, mid_step_positions(), kernel_.support(), Lanes(pairs));

@@ -119,8 +119,10 @@ class Simulation {
   PairGradient pair_gradient() const;
   // The hourglass module's two pair passes (engine/physics/hourglass).
   void add_hourglass_forces();
+  // A pair pass in its AVX-512 lanes where the build and the scene allow (2D, no cracks),
+  // else pair by pair.
   template <class Lanes, class Pairs>
-  void hourglass_pass(const Pairs& pairs);
+  void in_lanes_or_pairs(const Pairs& pairs);
   void mark_near_cracks();
   CrackCut<D> crack_cut() const { return {&cracks_, near_crack_.data()}; }
   // Runs the pair loop with fn, through the crack filter when there are cracks.

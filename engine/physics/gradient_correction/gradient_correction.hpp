@@ -22,14 +22,13 @@ template <int D>
 struct MomentPair {
   static constexpr int NS = symmetric_components<D>;
   std::array<Real* __restrict, NS> moment{};
-  const Real* __restrict mass = nullptr;
-  const Real* __restrict rho = nullptr;
+  const Real* __restrict volume = nullptr;  // m / rho at mid-step
   CubicSpline<D> kernel;
 
   void operator()(Index i, Index j, const Vec<D>& xij, Real r2) const {
     if (r2 == 0) return;
     const Real f = kernel.gradient_factor(std::sqrt(r2));
-    const Real vi = mass[j] / rho[j], vj = mass[i] / rho[i];
+    const Real vi = volume[j], vj = volume[i];
     // x_ij (x) g_ij = f x_ij x_ij^T, the same seen from j.
     for (int p = 0; p < D; ++p)
       for (int q = p; q < D; ++q) {

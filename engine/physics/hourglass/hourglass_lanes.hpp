@@ -208,7 +208,7 @@ struct HourglassForceLanes {
 
 namespace iksph {
 // The lane functors where the build has them; D = 3 and builds without AVX-512 take the
-// batched pairs (Simulation::hourglass_pass never names these there).
+// batched pairs (Simulation::in_lanes_or_pairs never names these there).
 #if IKSPH_HOURGLASS_LANES
 template <int D>
 using HourglassMomentLanesOf = std::conditional_t<D == 2, HourglassMomentLanes, void>;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/neighbours/pair_loop.hpp"
+#include "engine/physics/gradient_correction/moment_lanes.hpp"
 #include "engine/physics/rate_pair_lanes.hpp"
 #include "tests/support/particle_sets.hpp"
 
@@ -180,6 +181,37 @@ TEST_CASE("pair terms in vector lanes equal the one-pair-at-a-time terms", "[phy
   SECTION("all the lanes take") {
     check_lanes_against_pairs<
         PairTerms<true, false, true, Coupling::pairwise, PairGradient::mean_corrected>>();
+  }
+}
+
+TEST_CASE("the gradient correction's moments in vector lanes equal MomentPair's",
+          "[physics][pairs]") {
+  PairInputs in;
+  const CubicSpline<2> kernel(kH);
+  const Index n = in.store.size();
+  std::vector<std::vector<Real>> pairs(3, std::vector<Real>(n, 0)), lanes = pairs;
+  const auto moment_pass = [&](std::vector<std::vector<Real>>& out) {
+    MomentPair<2> m{{}, in.inputs[7].data(), kernel};
+    for (int k = 0; k < 3; ++k)
+      m.moment[k] = out[k].data();
+    return m;
+  };
+  const std::size_t one = in.run(moment_pass(pairs), 1);
+  const std::size_t eight = in.run(MomentLanes(moment_pass(lanes)), 1);
+  REQUIRE(eight == one);
+  for (int k = 0; k < 3; ++k) {
+    Real scale = 0;
+    for (Real v : pairs[k])
+      scale = std::max(scale, std::abs(v));
+    REQUIRE(scale > 0);
+    // ~20 terms of one sign a particle on the diagonal: round-off of a few 1e-16 of the sum.
+    for (Index i = 0; i < n; ++i)
+      REQUIRE(std::abs(lanes[k][i] - pairs[k][i]) <= 1e-12 * scale);
+  }
+  for (int threads : {2, 3}) {
+    std::vector<std::vector<Real>> again(3, std::vector<Real>(n, 0));
+    in.run(MomentLanes(moment_pass(again)), threads);
+    REQUIRE(again == lanes);
   }
 }
 

@@ -6,7 +6,11 @@
 //     surround's layers, that a particle near it can see through, so that its sums are
 //     truncated and the boundary leaks;
 //   - a surround that holds its fixed layers' stress with fewer of them than the support
-//     needs: the held state's truncated sums push the stress layers outwards.
+//     needs: the held state's truncated sums push the stress layers outwards;
+//   - the corrected formulation with a surround whose fixed layers are thinner than the
+//     support or not held: the stress layers' truncated moments scale their stress into the
+//     plate (the crack plate's far field: 16.5 % of P off with the source's one layer, 3.6 %
+//     with three held ones, against 4.5 % in the paper formulation).
 #pragma once
 
 #include <algorithm>
@@ -64,6 +68,15 @@ inline std::vector<std::string> fragile_setup_warnings(const Scene& scene) {
             " fixed layer(s) (" + format_number(s.fixed_layers * dx) + " m), thinner than " +
             reach + ": the outer stress particles see past them and are pushed out (use " +
             std::to_string(static_cast<int>(std::ceil(support / dx - 1e-9))) + " fixed layers)");
+      if (scene.formulation == Formulation::corrected &&
+          (!s.hold_fixed || s.fixed_layers * dx < support - 1e-9 * dx))
+        out.push_back("body '" + b.name +
+                      "': physics.formulation = \"corrected\" with a surround of " +
+                      std::to_string(s.fixed_layers) + (s.hold_fixed ? " held" : " free") +
+                      " fixed layer(s): the stress layers' corrected force needs fixed layers "
+                      "covering " +
+                      reach + ", held (hold_fixed = true, fixed_layers = " +
+                      std::to_string(static_cast<int>(std::ceil(support / dx - 1e-9))) + ")");
     }
   }
   return out;

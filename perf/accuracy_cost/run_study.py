@@ -3,7 +3,7 @@
 against its finite-element reference, run with one accuracy setting changed at a time.
 
 usage: run_study.py IKSPH_BINARY OUT_DIR [--quick] [--float FLOAT_BINARY] [--only VARIED,...]
-                    [--merge CSV]
+                    [--cases CASE,...] [--merge CSV]
 
 For each run: the error against the reference and the wall time of `iksph run` on one thread.
 Writes OUT_DIR/accuracy_cost.csv and OUT_DIR/accuracy_cost.png (error against time, log-log,
@@ -11,7 +11,7 @@ each case's Pareto front joined), and prints the observed convergence orders. --
 the coarsest levels only (a smoke test of the script itself). --float names a build that
 computes in float (`cmake --preset release-float && cmake --build --preset release-float`):
 each case's spacing levels are run with it too. --only runs the named dimensions alone
-(e.g. `--only formulation`); --merge keeps the rows of an earlier CSV that this run does not
+(e.g. `--only formulation`), --cases the named cases alone; --merge keeps the rows of an earlier CSV that this run does not
 redo, so that one dimension can be added to a study without running it all again.
 
 Cases and their errors (each is relative, so the cases share one axis):
@@ -33,8 +33,8 @@ Cases and their errors (each is relative, so the cases share one axis):
   (tests/verification/compare_plate_hole.py). Reference: CalculiX (cases/reference/plate_hole).
 Settings varied, one at a time from each scene's own: spacing (three levels), h/dx (1.2,
 1.5, 2.0), the CFL number (0.1, 0.2, 0.3), the formulation (`corrected` at each spacing; the
-cantilever with `hourglass` in place of the artificial stress, which it needs with it,
-cases/README.md); and, with --float, the precision.
+cantilever with `hourglass` in place of the artificial stress, the crack plate with three held
+fixed layers: what each needs with it, cases/README.md); and, with --float, the precision.
 """
 import csv
 import json
@@ -177,6 +177,11 @@ def overrides_for(case, spacing, ratio, cfl, varied):
         o.append("physics.formulation=corrected")
         if case == "cantilever":
             o.append('scene.effects=["viscosity","hourglass"]')
+        if case == "crack_plate":
+            # The corrected force needs held fixed layers covering the support (its far field
+            # is 16.5 % of P off with the scene's one free layer; cases/README.md).
+            o += ["bodies.0.surround.fixed_layers=3", "bodies.0.surround.hold_fixed=true",
+                  "scene.domain.lower=[-0.1,-0.1]", "scene.domain.upper=[1.1,1.1]"]
     if case == "wave":
         # A wall at least one support thick at h/dx = 2 (4 dx) for every spacing studied.
         o.append("bodies.wall.box.lower=[-0.045, 0.0]")
@@ -243,10 +248,10 @@ def figure(rows, path):
     fig.savefig(path, dpi=110)
 
 
-def main(binary, out_dir, quick, float_binary, only, merge):
+def main(binary, out_dir, quick, float_binary, only, merge, cases):
     os.makedirs(out_dir, exist_ok=True)
     rows = []
-    for case in CASES:
+    for case in (c for c in CASES if not cases or c in cases):
         scene, _, _, error_of = CASES[case]
         for varied, spacing, ratio, cfl in variants(case, quick, float_binary is not None, only):
             chosen = float_binary if varied == "float" else binary
@@ -304,4 +309,5 @@ if __name__ == "__main__":
     float_binary = rest[rest.index("--float") + 1] if "--float" in rest else None
     only = set(rest[rest.index("--only") + 1].split(",")) if "--only" in rest else None
     merge = rest[rest.index("--merge") + 1] if "--merge" in rest else None
-    sys.exit(main(sys.argv[1], sys.argv[2], "--quick" in rest, float_binary, only, merge))
+    cases = set(rest[rest.index("--cases") + 1].split(",")) if "--cases" in rest else None
+    sys.exit(main(sys.argv[1], sys.argv[2], "--quick" in rest, float_binary, only, merge, cases))

@@ -95,3 +95,20 @@ TEST_CASE("check warns of held fixed layers thinner than 2h", "[unit][scene]") {
   CHECK(any_mentions(thin, "use 3 fixed layers"));
   CHECK(with("stress_layers = 5, fixed_layers = 3, hold_fixed = true").empty());
 }
+
+TEST_CASE("check warns of the corrected formulation with thin or free fixed surround layers",
+          "[unit][scene]") {
+  auto with = [](const std::string& surround) {
+    std::string text = scene_text(1.3, 3, 5);
+    const std::string old = "surround = { stress_layers = 5, fixed_layers = 1, pressure = 1e5 }";
+    text.replace(text.find(old), old.size(), "surround = { " + surround + ", pressure = 1e5 }");
+    text += "\n[physics]\nformulation = \"corrected\"\n";
+    return fragile_setup_warnings(parse_scene_text(text, "w.toml"));
+  };
+  const auto free = with("stress_layers = 5, fixed_layers = 3");
+  CHECK(free.size() == 1);
+  CHECK(any_mentions(free, "physics.formulation = \"corrected\" with a surround of 3 free"));
+  CHECK(any_mentions(free, "hold_fixed = true, fixed_layers = 3"));
+  CHECK(with("stress_layers = 5, fixed_layers = 1").size() == 1);
+  CHECK(with("stress_layers = 5, fixed_layers = 3, hold_fixed = true").empty());
+}

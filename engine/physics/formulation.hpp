@@ -6,8 +6,10 @@
 //              gradient M_i^-1 g_ij, m_i a_i = sum_j V_i V_j (sigma_i M_i^-1 + sigma_j M_j^-1)
 //              g_ij, drho_i = -rho_i tr(L_i M_i^-1), de_i = sigma_i : L_i M_i^-1 / rho_i in
 //              effect (the energy's pair form, with the same tensor). It conserves linear
-//              and angular momentum exactly wherever M_i is inverted, free faces included
-//              (sum_j V_j x_ij (x) M_i^-1 g_ij = -I), and is exact for linear velocity fields.
+//              and angular momentum exactly wherever the support is a body's, free faces and
+//              corners included (sum_j V_j x_ij (x) M_i^-1 g_ij = -I), and is exact for linear
+//              velocity fields; a support of a few particles is not corrected
+//              (invert_moment_for_force, gradient_correction.hpp).
 // The pair shape each selects (pair_terms.hpp): the paper's with the plain g or, with the
 // effect gradient_correction, the mean-corrected (M_i^-1 + M_j^-1) g_ij / 2; the corrected
 // formulation's own.

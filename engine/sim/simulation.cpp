@@ -475,7 +475,10 @@ void Simulation<D>::compute_inverse_moments() {
     moment[k] = pair.moment[k] = c.data();
   }
   in_lanes_or_pairs<MomentLanesOf<D>>(pair);
-  for_each_particle(store_.size(), [&](Index i) { invert_moment<D>(moment, i); });
+  if (parameters_.formulation == Formulation::corrected)
+    for_each_particle(store_.size(), [&](Index i) { invert_moment_for_force<D>(moment, i); });
+  else
+    for_each_particle(store_.size(), [&](Index i) { invert_moment<D>(moment, i); });
 }
 
 // Q_i = sigma_i M_i^-1 and 1 / rho_i at mid-step, the corrected formulation's inputs.

@@ -9,7 +9,10 @@
 // and the same corrected velocity gradient, and its continuity from that gradient's trace.
 #pragma once
 
+#include <algorithm>
 #include <array>
+
+#include <Eigen/Eigenvalues>
 
 #include "engine/core/tensor.hpp"
 #include "engine/kernels/cubic_spline.hpp"
@@ -49,6 +52,31 @@ void invert_moment(std::array<Real*, symmetric_components<D>> m, Index i) {
       moment(p, q) = moment(q, p) = m[sym_index<D>(p, q)][i];
   const Mat<D> inverse =
       moment.determinant() < Real(1e-2) ? Mat<D>(Mat<D>::Identity()) : Mat<D>(moment.inverse());
+  for (int p = 0; p < D; ++p)
+    for (int q = p; q < D; ++q)
+      m[sym_index<D>(p, q)][i] = inverse(p, q);
+}
+
+// The corrected formulation's inverse: M^-1 where the support is a body's (the smallest
+// eigenvalue of M at least 0.25: a full support has 1, a free face 0.5, a lattice's convex
+// corner 0.27 at h/dx 1.3), the identity where it is a few particles' (two neighbours give
+// 0.2, and M^-1 would scale the stress fivefold into the pair force: an excavation's
+// stragglers are flung off), and between the two a blend linear in the eigenvalue from 0.15.
+// Its force then keeps angular momentum exactly wherever the support is a body's.
+template <int D>
+void invert_moment_for_force(std::array<Real*, symmetric_components<D>> m, Index i) {
+  Mat<D> moment;
+  for (int p = 0; p < D; ++p)
+    for (int q = p; q < D; ++q)
+      moment(p, q) = moment(q, p) = m[sym_index<D>(p, q)][i];
+  const Eigen::SelfAdjointEigenSolver<Mat<D>> eigen(moment, Eigen::EigenvaluesOnly);
+  constexpr Real lower = 0.15, upper = 0.25;
+  const Real weight =
+      std::clamp((eigen.eigenvalues()[0] - lower) / (upper - lower), Real(0), Real(1));
+  const Mat<D> inverse =
+      weight == 0   ? Mat<D>(Mat<D>::Identity())
+      : weight == 1 ? Mat<D>(moment.inverse())
+                    : Mat<D>(weight * moment.inverse() + (1 - weight) * Mat<D>::Identity());
   for (int p = 0; p < D; ++p)
     for (int q = p; q < D; ++q)
       m[sym_index<D>(p, q)][i] = inverse(p, q);

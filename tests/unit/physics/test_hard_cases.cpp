@@ -7,6 +7,7 @@
 #include <random>
 
 #include "engine/core/error.hpp"
+#include "engine/physics/gradient_correction/gradient_correction.hpp"
 #include "tests/support/bodies.hpp"
 
 using namespace iksph;
@@ -172,4 +173,29 @@ TEST_CASE("a non-finite value stops the step with the particle and the field nam
   sim.particles().real(Field::deviatoric_stress, 2)[14] = std::numeric_limits<Real>::quiet_NaN();
   CHECK_THROWS_WITH(sim.step(), Catch::Matches("step 2: particle [0-9]+: [a-z_]+ component [0-9] "
                                                "is -?nan"));
+}
+
+// The corrected formulation's inverse moment (gradient_correction.hpp): a body's support gets
+// M^-1, a straggler's the identity, so that a few-particle support cannot scale its stress
+// into the pair force.
+TEST_CASE("a depleted support's corrected force is not amplified", "[physics][hard]") {
+  const auto inverse_of = [](const Mat<2>& moment) {
+    std::array<std::vector<Real>, 3> columns;
+    for (int p = 0; p < 2; ++p)
+      for (int q = p; q < 2; ++q)
+        columns[sym_index<2>(p, q)] = {moment(p, q)};
+    invert_moment_for_force<2>({columns[0].data(), columns[1].data(), columns[2].data()}, 0);
+    Mat<2> inverse;
+    for (int p = 0; p < 2; ++p)
+      for (int q = p; q < 2; ++q)
+        inverse(p, q) = inverse(q, p) = columns[sym_index<2>(p, q)][0];
+    return inverse;
+  };
+  // A free face's and a lattice corner's moments (h/dx 1.3): inverted exactly.
+  const Mat<2> face = Vec<2>(0.773, 0.505).asDiagonal(), corner = Vec<2>(0.5, 0.274).asDiagonal();
+  CHECK((inverse_of(face) * face - Mat<2>::Identity()).norm() < 1e-14);
+  CHECK((inverse_of(corner) * corner - Mat<2>::Identity()).norm() < 1e-14);
+  // Two neighbours (0.2 I): halfway between M^-1 = 5 I and I; one (0.05 I): the identity.
+  CHECK((inverse_of(0.2 * Mat<2>::Identity()) - 3 * Mat<2>::Identity()).norm() < 1e-12);
+  CHECK(inverse_of(0.05 * Mat<2>::Identity()) == Mat<2>::Identity());
 }

@@ -20,8 +20,15 @@ there shed their load onto their neighbours). The criterion is the engine's
 (engine/failure/failure_criterion.hpp): tension cut-off first, then Mohr-Coulomb, on the
 plane-strain principal stresses.
 
+It also prints the displacement of control nodes after every step (CONTROL_POINTS): the pit
+bottom's centre at each stage's level and the final one, the ground surface 1, 5, 10 and 20 m
+behind each wall (or each crest), the walls' tops and toes and their inner faces every 0.5 m:
+the elastic reference of the pit's displacements (issue 21), in displacements.csv, the
+displacement since the in-situ state (ux, uy, m; the balance step's own settlement first).
+
 Run:  /usr/bin/python3 cases/reference/pit/run_reference.py [--ratios 2,5,10,20]
-Writes elastic_failure.csv and elastic_failure.png here. Needs calculix-ccx, numpy, matplotlib.
+Writes elastic_failure.csv, elastic_failure.png and displacements.csv here. Needs
+calculix-ccx, numpy, matplotlib.
 """
 
 import csv
@@ -89,6 +96,46 @@ def material_of_elements(scene, centres):
     return names
 
 
+def control_points(scene):
+    """(name, x, y) of the nodes whose displacement is reported, on the 0.5 m grid."""
+    levels = levels_of(scene)
+    centre = 0.5 * (PIT_X[0] + PIT_X[1])
+    points = [(f"bottom centre at {level:g} m", centre, level) for level in levels[1:]]
+    walls = "walls" in scene
+    # Behind each wall's outer face (74 and 106 m) or, without walls, each crest.
+    crest = (74.0, 106.0) if walls else (min(x for x, _ in scene["excavation"][0]["polygon"]),
+                                         max(x for x, _ in scene["excavation"][0]["polygon"]))
+    for d in (1, 5, 10, 20):
+        points += [(f"surface {d} m behind left", crest[0] - d, HEIGHT),
+                   (f"surface {d} m behind right", crest[1] + d, HEIGHT)]
+    if walls:
+        for side, x in (("left", PIT_X[0]), ("right", PIT_X[1])):
+            for y in np.arange(45.5, HEIGHT + 0.25, DX):
+                points.append((f"{side} wall face at {y:g} m", x, float(y)))
+    return points
+
+
+def node_at(x, y, nx):
+    return 1 + round(x / DX) + round(y / DX) * (nx + 1)
+
+
+def read_displacements(dat_path, nodes, steps):
+    """Per step, {node: (ux, uy)} of the CONTROL set."""
+    out, step = [], -1
+    with open(dat_path) as f:
+        for line in f:
+            if "displacements (vx,vy,vz) for set CONTROL" in line:
+                out.append({})
+                step += 1
+                continue
+            parts = line.split()
+            if step >= 0 and len(parts) == 4 and parts[0].isdigit() and int(parts[0]) in nodes:
+                out[step][int(parts[0])] = (float(parts[1]), float(parts[2]))
+    if len(out) != steps:
+        raise RuntimeError(f"{dat_path}: {len(out)} steps of displacements, expected {steps}")
+    return out
+
+
 def write_deck(path, scene, materials, names, connectivity, centres, nx, ny, parts):
     geostatic = scene["geostatic"]
     lines = ["*NODE"]
@@ -111,6 +158,9 @@ def write_deck(path, scene, materials, names, connectivity, centres, nx, ny, par
         lines.append(f"*ELSET,ELSET=PART{k + 1}")
         ids = np.nonzero(part)[0] + 1
         lines += [",".join(map(str, ids[s:s + 16])) for s in range(0, len(ids), 16)]
+    lines.append("*NSET,NSET=CONTROL")
+    controls = sorted({node_at(x, y, nx) for _, x, y in control_points(scene)})
+    lines += [",".join(map(str, controls[s:s + 16])) for s in range(0, len(controls), 16)]
     lines.append("*BOUNDARY")
     for b in range(ny + 1):
         lines += [f"{1 + b * (nx + 1)},1,1", f"{1 + nx + b * (nx + 1)},1,1"]
@@ -125,10 +175,11 @@ def write_deck(path, scene, materials, names, connectivity, centres, nx, ny, par
         # CPE4 is expanded to C3D8: 8 integration points, the element's centre stress in all.
         lines += [f"{e + 1},{ip},{sh:.6e},{sv:.6e},{szz:.6e},0,0,0" for ip in range(1, 9)]
     lines += ["*STEP", "*STATIC", "*DLOAD", f"EVERYTHING,GRAV,{G},0.,-1.,0.",
-              "*EL PRINT,ELSET=EVERYTHING", "S", "*END STEP"]
+              "*EL PRINT,ELSET=EVERYTHING", "S", "*NODE PRINT,NSET=CONTROL", "U", "*END STEP"]
     for k in range(len(parts)):
         lines += ["*STEP", "*STATIC", "*MODEL CHANGE,TYPE=ELEMENT,REMOVE", f"PART{k + 1}",
-                  "*EL PRINT,ELSET=EVERYTHING", "S", "*END STEP"]
+                  "*EL PRINT,ELSET=EVERYTHING", "S", "*NODE PRINT,NSET=CONTROL", "U",
+                  "*END STEP"]
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -148,8 +199,8 @@ def read_stresses(dat_path, count, steps):
                 sums = (np.zeros((count, 4)), np.zeros(count))
                 continue
             parts = line.split()
-            if sums is None or len(parts) != 8:
-                continue
+            if sums is None or len(parts) != 8 or not parts[0].isdigit():
+                continue  # headers, and the CONTROL set's displacements
             e = int(parts[0]) - 1
             sums[0][e] += [float(parts[2]), float(parts[3]), float(parts[4]), float(parts[5])]
             sums[1][e] += 1
@@ -209,11 +260,16 @@ def run_case(scene_name, ratio):
     subprocess.run(["ccx", tag], cwd=WORK, check=True, stdout=subprocess.DEVNULL,
                    env=dict(os.environ, OMP_NUM_THREADS="2"))
     stresses = read_stresses(os.path.join(WORK, tag + ".dat"), len(centres), len(parts) + 1)
+    controls = control_points(scene)
+    displacements = read_displacements(os.path.join(WORK, tag + ".dat"),
+                                       {node_at(x, y, nx) for _, x, y in controls}, len(parts) + 1)
+    moves = [[(name, x, y) + d[node_at(x, y, nx)] for name, x, y in controls]
+             for d in displacements]
     soil = scene["walls"]["soil"] if "walls" in scene else scene["materials"][0]["name"]
     is_soil = names == soil
     strength = strength_of(materials[soil])
     return (scene, centres, is_soil, parts, [failure_modes(s, strength) for s in stresses],
-            stresses, strength)
+            stresses, strength, moves)
 
 
 def demand(centres, stress, is_soil, level, sin_phi):
@@ -287,12 +343,17 @@ def main(argv):
     ratios = [2.0, 5.0, 10.0, 20.0]
     if "--ratios" in argv:
         ratios = [float(r) for r in argv[argv.index("--ratios") + 1].split(",")]
-    rows, maps = [], []
+    rows, maps, moved = [], [], []
     for scene_name, scene_ratios in (("pit_no_walls.toml", [None]), ("pit_walls.toml", ratios)):
         for ratio in scene_ratios:
-            scene, centres, is_soil, parts, modes, stresses, strength = run_case(scene_name, ratio)
+            (scene, centres, is_soil, parts, modes, stresses, strength,
+             moves) = run_case(scene_name, ratio)
             levels = levels_of(scene)
             stage_names = [s["name"] for s in scene["stages"]]
+            for k, step in enumerate(moves):
+                moved += [{"scene": scene_name, "stiffness_ratio": ratio or "",
+                           "stage": stage_names[k], "point": name, "x": x, "y": y,
+                           "ux": f"{ux:.6e}", "uy": f"{uy:.6e}"} for name, x, y, ux, uy in step]
             for k, mode in enumerate(modes):
                 soil_mode = np.where(is_soil, mode, np.where(mode < 0, -1, 0))
                 row = {"scene": scene_name, "stiffness_ratio": ratio or "", "stage": stage_names[k],
@@ -310,6 +371,10 @@ def main(argv):
         writer.writeheader()
         writer.writerows(rows)
     figure(maps, os.path.join(HERE, "elastic_failure.png"))
+    with open(os.path.join(HERE, "displacements.csv"), "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(moved[0]))
+        writer.writeheader()
+        writer.writerows(moved)
     return 0
 
 

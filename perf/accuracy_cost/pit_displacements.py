@@ -25,24 +25,12 @@ import numpy as np
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "apps", "iksph"))
-import vtk  # noqa: E402
-from vtk.util.numpy_support import vtk_to_numpy  # noqa: E402
+from iksph_results import read_frame  # noqa: E402
 
 
 def frames(run_dir):
     with open(os.path.join(run_dir, "frames.csv")) as f:
         return list(csv.DictReader(f))
-
-
-def read_frame(run_dir, file):
-    reader = vtk.vtkXMLUnstructuredGridReader()
-    reader.SetFileName(os.path.join(run_dir, file))
-    reader.Update()
-    grid = reader.GetOutput()
-    data = grid.GetPointData()
-    arrays = {data.GetArrayName(k): vtk_to_numpy(data.GetArray(k))
-              for k in range(data.GetNumberOfArrays())}
-    return vtk_to_numpy(grid.GetPoints().GetData())[:, :2], arrays
 
 
 def reference(scene, ratio):
@@ -66,6 +54,7 @@ def main():
     files = {r["stage_end"]: r["file"] for r in frames(args.run_dir)}
     balance = stages[0]
     x_b, a_b = read_frame(args.run_dir, files[balance])
+    x_b = x_b[:, :2]
     ids_b = a_b["id"]
     start = x_b - a_b["displacement"][:, :2]
     history = {}
@@ -77,7 +66,7 @@ def main():
                     reverse=True)
     wall = a_b["material"] == 1  # the scenes' second material is the walls'
     for index, stage in enumerate(stages[1:]):
-        x, a = read_frame(args.run_dir, files[stage])
+        _, a = read_frame(args.run_dir, files[stage])
         by_id = {i: k for k, i in enumerate(a["id"])}
         present = np.isin(ids_b, a["id"])
         profile = {}

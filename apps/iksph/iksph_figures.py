@@ -309,8 +309,8 @@ def plot_safety(folder):
     stages = result["stages"]
     fig, axes = plt.subplots(len(stages), 3, figsize=(19, 4.2 * len(stages)), squeeze=False,
                              gridspec_kw={"width_ratios": [1, 1.6, 1.6]})
-    limit = result["criteria"]["displacement_limit"]
     for row, stage in zip(axes, stages):
+        limit = stage.get("displacement_limit", result["criteria"]["displacement_limit"])
         trials = stage["trials"]
         stood = [t for t in trials if t["verdict"] == "stood"]
         failed = [t for t in trials if t["verdict"] == "failed"]

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -410,7 +411,9 @@ class Run {
   // the state as the stage left it, so that later stages do not change.
   void save_settled_end(std::size_t stage) {
     auto as_left = sim_.snapshot();
-    const TrialCriteria c = trial_criteria(scene_);
+    TrialCriteria c = trial_criteria(scene_);
+    const DisplacementLimit limit = displacement_limit_for(c, sim_.particles(), scene_.spacing);
+    c.displacement_limit = limit.metres;
     sim_.parameters().damped = true;
     const double start = sim_.time();
     const std::vector<double> from = positions_by_id(sim_.particles());
@@ -433,9 +436,8 @@ class Run {
       sim_.restore(as_left);
     }
     save_stage_checkpoint(sim_, fingerprint_, stage, results_->dir());
-    AtomicFile note(
-        fs::path(stage_checkpoint_path(results_->dir(), stage)).replace_extension(".txt"));
-    note.stream() << *how << '\n';
+    AtomicFile note(stage_note_path(results_->dir(), stage));
+    note.stream() << *how << '\n' << limit_line(limit) << '\n';
     note.commit();
     if (!options_.quiet)
       std::printf("stage %s: settled for trials, %s\n", scene_.stages[stage].name.c_str(),
@@ -563,8 +565,17 @@ int trial_scene(const Scene& scene, const RunOptions& options, std::uint64_t bas
   if (c.scene_fingerprint != base_fingerprint)
     throw InputError(from.string() + ": written for another scene than " + scene.source +
                      " (or with other --set values)");
-  TrialJudge judge(trial_criteria(scene));
   Run<D> run(scene, options, std::move(c.state));
+  // The limit the base run found for this stage's end (older folders: from the trial's start).
+  TrialCriteria criteria = trial_criteria(scene);
+  std::string note_limit;
+  std::ifstream note(stage_note_path(options.trial_from, stage));
+  std::getline(std::getline(note, note_limit), note_limit);
+  const auto noted = parse_limit_line(note_limit);
+  criteria.displacement_limit =
+      noted ? noted->metres
+            : displacement_limit_for(criteria, run.sim().particles(), scene.spacing).metres;
+  TrialJudge judge(std::move(criteria));
   const TrialVerdict verdict = run.drive_trial(judge);
   auto& sim = run.sim();
   run.progress().finish();
@@ -674,6 +685,10 @@ fs::path stage_checkpoint_path(const fs::path& dir, std::size_t stage) {
   char name[48];
   std::snprintf(name, sizeof name, "stage_%02zu.ckpt", stage + 1);
   return dir / "stage_ends" / name;
+}
+
+fs::path stage_note_path(const fs::path& dir, std::size_t stage) {
+  return fs::path(stage_checkpoint_path(dir, stage)).replace_extension(".txt");
 }
 
 int check(const Scene& scene) {

@@ -21,5 +21,8 @@ int run_trial(const Scene& scene, const RunOptions& options, std::uint64_t base_
 std::size_t stage_index(const Scene& scene, const std::string& name);
 // Where --settled-end writes the end state of stage `stage` (0-based) in a results folder.
 std::filesystem::path stage_checkpoint_path(const std::filesystem::path& dir, std::size_t stage);
+// Beside it, how that state settled (its first line) and the trials' displacement limit (its
+// second, limit_line).
+std::filesystem::path stage_note_path(const std::filesystem::path& dir, std::size_t stage);
 
 }  // namespace iksph::app

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -46,7 +47,8 @@ struct StageSearch {
   fs::path dir;
   FactorSearch search;
   std::vector<TrialRecord> trials;
-  std::string start_state;  // how the base run's settling of the stage's end ended
+  std::string start_state;                 // how the base run's settling of the stage's end ended
+  std::optional<DisplacementLimit> limit;  // its trials' limit, as the base run found it
   // A stage end that does not come to rest at full strength within the time limit fails as a
   // trial at F = 1 would: its factor is below 1, and trials from a state still in motion would
   // judge that motion rather than the strength, so none are run.
@@ -205,7 +207,8 @@ void write_safety_json(const fs::path& dir, const Scene& scene, const TrialCrite
   j << "{\n  \"scene\": " << json_string(scene.name)
     << ",\n  \"source\": " << json_string(scene.source) << ",\n  \"range\": [" << o.low << ", "
     << o.high << "],\n  \"tolerance\": " << o.tolerance
-    << ",\n  \"criteria\": {\"displacement_limit\": " << c.displacement_limit
+    << ",\n  \"criteria\": {\"displacement_limit\": "
+    << (c.displacement_limit > 0 ? number_text(c.displacement_limit, 10) : "null")
     << ", \"equilibrium\": " << c.equilibrium << ", \"settle_time\": " << c.settle_time
     << ", \"time_limit\": " << c.time_limit
     << ", \"control\": " << (c.control.empty() ? "\"largest displacement\"" : "\"point\"")
@@ -225,8 +228,11 @@ void write_safety_json(const fs::path& dir, const Scene& scene, const TrialCrite
       j << ", \"verdict\": \"factor found\", \"factor\": " << s.search.estimate()
         << ", \"bracket\": [" << s.search.stood() << ", " << s.search.failed() << "]";
     j << ", \"inconsistent_trials\": " << s.search.inconsistent()
-      << ", \"start_state\": " << json_string(s.start_state)
-      << ", \"trial_wall_seconds\": " << trial_wall << ",\n     \"trials\": [";
+      << ", \"start_state\": " << json_string(s.start_state);
+    if (s.limit)
+      j << ", \"displacement_limit\": " << s.limit->metres
+        << ", \"displacement_limit_basis\": " << json_string(s.limit->basis);
+    j << ", \"trial_wall_seconds\": " << trial_wall << ",\n     \"trials\": [";
     const char* tsep = "";
     for (const auto& t : s.trials)
       j << tsep << "\n       {\"factor\": " << t.factor << ", \"verdict\": \""
@@ -309,6 +315,8 @@ int safety(const SafetyOptions& given) {
                       name,
                       stage_folder(dir, index, name),
                       FactorSearch(o.low, o.high, o.tolerance),
+                      {},
+                      {},
                       {}});
   }
   std::sort(stages.begin(), stages.end(),
@@ -334,10 +342,10 @@ int safety(const SafetyOptions& given) {
   }
   for (auto& s : stages) {
     fs::create_directories(s.dir);
-    const fs::path note =
-        fs::path(stage_checkpoint_path(dir / "base", s.stage)).replace_extension(".txt");
-    std::istringstream text(read_text(note));
+    std::istringstream text(read_text(stage_note_path(dir / "base", s.stage)));
     std::getline(text, s.start_state);
+    std::string limit;
+    if (std::getline(text, limit)) s.limit = parse_limit_line(limit);
     if (s.fails_at_full_strength()) {
       std::printf(
           "safety: stage '%s' fails at full strength, F < 1: it did not come to rest "

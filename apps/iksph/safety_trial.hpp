@@ -15,14 +15,18 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "apps/iksph/strength_reduction.hpp"
 #include "engine/core/error.hpp"
+#include "engine/particles/particle_store.hpp"
 #include "engine/physics/damping/damping.hpp"
 #include "engine/scene/scene.hpp"
 
@@ -31,7 +35,8 @@ namespace iksph::app {
 struct TrialCriteria {
   std::vector<int> materials;     // indices of the materials whose strength is reduced
   std::vector<double> control;    // a point, or empty: the largest displacement
-  double displacement_limit = 0;  // m
+  double displacement_limit = 0;  // m; 0 until a stage's end sets it (displacement_limit_for)
+  double soil_height = 0;         // m: the reduced bodies' vertical span
   double equilibrium = 1e-3;      // of the trial's peak kinetic energy
   double settle_time = 0;         // s, before which no trial stands
   double time_limit = 0;          // s
@@ -63,9 +68,9 @@ inline TrialCriteria trial_criteria(const Scene& scene) {
       top = std::max(top, b.box.upper.back());
     }
   c.control = safety.control;
-  c.displacement_limit = safety.displacement_limit > 0 ? safety.displacement_limit
-                                                       : 0.05 * std::max(top - bottom, 0.0);
-  if (!(c.displacement_limit > 0))
+  c.displacement_limit = safety.displacement_limit;
+  c.soil_height = std::max(top - bottom, 0.0);
+  if (!(c.displacement_limit > 0) && !(c.soil_height > 0))
     throw InputError(scene.source +
                      ": [safety] no body of the reduced materials to measure; "
                      "give safety.displacement_limit");
@@ -76,6 +81,81 @@ inline TrialCriteria trial_criteria(const Scene& scene) {
     throw InputError(scene.source + ": safety.time_limit must exceed two damping times (" +
                      std::to_string(c.settle_time) + " s)");
   return c;
+}
+
+// The height between the highest and the lowest point of the reduced soil's free surface: in
+// columns two particle spacings wide (along every axis but the vertical, the last), the
+// top-most particle of each column whose top-most particle is of a reduced material (a
+// column topped by a wall is not the soil's surface). Particle centres lie half a spacing
+// below the surface everywhere, so their differences are the surface's.
+template <int D>
+double surface_relief(const ParticleStore<D>& store, const std::vector<int>& materials,
+                      double spacing) {
+  std::map<std::array<long, D - 1>, std::pair<double, bool>> tops;  // top, of reduced soil
+  const auto material = store.integer(Field::material);
+  const auto height = store.real(Field::position, D - 1);
+  for (Index i = 0; i < store.size(); ++i) {
+    std::array<long, D - 1> column;
+    for (int d = 0; d < D - 1; ++d)
+      column[d] = std::lround(std::floor(store.real(Field::position, d)[i] / (2 * spacing)));
+    const bool reduced =
+        std::find(materials.begin(), materials.end(), material[i]) != materials.end();
+    auto [top, inserted] = tops.try_emplace(column, height[i], reduced);
+    if (!inserted && height[i] > top->second.first) top->second = {height[i], reduced};
+  }
+  double highest = -INFINITY, lowest = INFINITY;
+  for (const auto& [column, top] : tops)
+    if (top.second) highest = std::max(highest, top.first), lowest = std::min(lowest, top.first);
+  return highest >= lowest ? highest - lowest : 0.0;
+}
+
+// The fraction of the surface's relief (the slope's or the cut's height) that a trial's soil
+// may move before it counts as sliding, when the scene gives no safety.displacement_limit:
+// 2 % keeps a trial in small deformation, where a mechanism that has begun to slide cannot
+// arrest by changing the ground's shape (cases/README.md, "Factor of safety").
+inline constexpr double kReliefFraction = 0.02;
+
+// A trial's displacement limit and how it was found.
+struct DisplacementLimit {
+  double metres = 0;
+  std::string basis;
+};
+
+// The displacement limit for trials from a stage's end state `store`: the scene's, or 2 % of
+// the free surface's relief; on ground with no relief (under two spacings) 2 % of the reduced
+// soil's height.
+template <int D>
+DisplacementLimit displacement_limit_for(const TrialCriteria& c, const ParticleStore<D>& store,
+                                         double spacing) {
+  char text[160];
+  if (c.displacement_limit > 0) return {c.displacement_limit, "safety.displacement_limit"};
+  const double relief = surface_relief(store, c.materials, spacing);
+  if (relief >= 2 * spacing) {
+    std::snprintf(text, sizeof text, "2 %% of the free surface's relief, %.4g m", relief);
+    return {kReliefFraction * relief, text};
+  }
+  std::snprintf(text, sizeof text,
+                "2 %% of the soil's height, %.4g m (the free surface has no relief)",
+                c.soil_height);
+  return {kReliefFraction * c.soil_height, text};
+}
+
+// The limit as the base run writes it beside a settled stage end, for the trials and the
+// search to read back exactly.
+inline std::string limit_line(const DisplacementLimit& limit) {
+  char text[64];
+  std::snprintf(text, sizeof text, "displacement limit %.17g m: ", limit.metres);
+  return text + limit.basis;
+}
+
+inline std::optional<DisplacementLimit> parse_limit_line(const std::string& line) {
+  DisplacementLimit limit;
+  int end = 0;
+  if (std::sscanf(line.c_str(), "displacement limit %lf m: %n", &limit.metres, &end) != 1 ||
+      end == 0 || !(limit.metres > 0))
+    return std::nullopt;
+  limit.basis = line.substr(static_cast<std::size_t>(end));
+  return limit;
 }
 
 // The base run's settling of a stage's end state before trials start from it (the source's

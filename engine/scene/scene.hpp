@@ -62,7 +62,7 @@ struct SceneWalls {
 struct SceneSafety {
   std::vector<std::string> materials;  // whose strength is reduced; empty: every plastic one
   std::vector<double> control;         // a point; empty: the largest displacement of that soil
-  double displacement_limit = 0;       // m; 0: 5 % of that soil's height
+  double displacement_limit = 0;       // m; 0: 2 % of the free surface's relief at the stage's end
   double equilibrium = 1e-3;
   double time_limit = 0;  // s; 0: 40 / physics.damping
 };

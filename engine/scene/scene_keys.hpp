@@ -246,7 +246,8 @@ inline constexpr KeySpec kSafetyKeys[] = {
      .unit = "m",
      .help = "a trial fails once the control displacement, since the trial began, passes this",
      .lower = above(0),
-     .default_note = "5 % of the height those materials' bodies span"},
+     .default_note = "2 % of the relief of their free surface at the stage's end (the slope's or "
+                     "the cut's height); 2 % of their bodies' height where it is level"},
     {.table = "safety",
      .name = "equilibrium",
      .kind = KeyKind::number,

@@ -2,12 +2,12 @@
 # The pit's factor of safety after each excavation part against the walls' stiffness
 # (issue 19): `iksph safety cases/pit_walls_plastic.toml` after parts 1-4 for E_R/E_F =
 # 2, 5, 10, 20, one search per ratio (all chosen stages at once, --jobs 2), to a bracket of
-# TOLERANCE (default 2 %), trials limited to 6 s (the settled ends came to rest in 2.5 s).
-# Then factors.csv and factors.png in OUT. The pit does not come to rest at its own viscosity
-# (issue 17's mode: after part 1 and 13 s of damping the fastest particle still moves at
-# 2 cm/s), so the study runs with alpha = beta = 2, which lets each stage's end settle
-# (in 2.5 s after part 1) and moves the slopes' factors by -0.9 % and 0 %
-# (perf/RESULTS.md). SPACING defaults to the scene's 0.5 m.
+# TOLERANCE (default 2 %), trials limited to 6 s. Then factors.csv and factors.png in OUT.
+# The study adds the `hourglass` effect to the scene's own: without it issue 17's
+# particle-scale mode keeps the pit from coming to rest (after part 1 and 13 s of damping the
+# fastest particle still moved at 2 cm/s), and the search needs each stage's end at rest.
+# Before the mode control the study ran at alpha = beta = 2 instead (cases/README.md says
+# what that gave). SPACING defaults to the scene's 0.5 m.
 #   perf/safety_pit/run_study.sh OUT [SPACING] [BINARY] [RATIOS] [PARTS] [TOLERANCE]
 set -euo pipefail
 out=$1 spacing=${2:-0.5}
@@ -21,7 +21,8 @@ for ratio in $ratios; do
   "$binary" safety "$src/cases/pit_walls_plastic.toml" "${stages[@]}" --range 0.5,4 \
     --tolerance "$tolerance" --jobs 2 --no-figures --out "$out/ratio_$ratio" \
     --set walls.stiffness_ratio="$ratio" --set scene.spacing="$spacing" \
-    --set physics.viscosity.alpha=2 --set physics.viscosity.beta=2 --set safety.time_limit=6 \
+    --set 'scene.effects=["gravity","damping","viscosity","excavation","hourglass"]' \
+    --set safety.time_limit=6 \
     | grep -E "F = [0-9.]+ \(it|warning" || true
 done
 /usr/bin/python3 "$src/perf/safety_pit/plot_factors.py" "$out"

@@ -9,6 +9,8 @@
 #   - the vertical cut in undrained clay (cases/undrained_cut.toml at H = 1.6 m): F = Hc / H
 #     with Hc between 3.83 and 4 c/gamma, within 5 %: 0.95 * 3.83 * 0.3125 <= F <=
 #     1.05 * 4 * 0.3125.
+# The scenes leave the displacement limit to the default, 2 % of the free surface's relief:
+# each check asserts it came out as 2 % of the slope's or the cut's height (--limit).
 # The 3 % is the issue's: the paper's own finite elements bracket 1.35-1.40 around 1.38.
 # About 3 minutes on 2 cores; skipped (exit 77) under IKSPH_TEST_QUICK.
 # Usage: test_safety.sh IKSPH SRC
@@ -21,16 +23,16 @@ check=("/usr/bin/python3" "$src/tests/verification/check_safety.py")
 safety() { "$iksph" safety "$@" --jobs 2 --tolerance 0.01 --no-figures > "$work/log" || { cat "$work/log"; exit 1; }; }
 
 safety "$src/cases/slope_griffiths_lane.toml" --range 1.0,2.0 --out "$work/gl20"
-"${check[@]}" "$work/gl20" 1.38 0.03 --toe-circle 0,0,20,10
+"${check[@]}" "$work/gl20" 1.38 0.03 --toe-circle 0,0,20,10 --limit 0.2
 safety "$src/cases/slope_griffiths_lane.toml" --set scene.spacing=0.25 --range 1.0,2.0 \
   --out "$work/gl40"
-"${check[@]}" "$work/gl40" 1.38 0.03 --toe-circle 0,0,20,10
+"${check[@]}" "$work/gl40" 1.38 0.03 --toe-circle 0,0,20,10 --limit 0.2
 
 safety "$src/cases/slope_undrained.toml" --range 1.0,2.0 --out "$work/undrained"
-"${check[@]}" "$work/undrained" 1.47 0.03 --deep 10,10
+"${check[@]}" "$work/undrained" 1.47 0.03 --deep 10,10 --limit 0.2
 
 safety "$src/cases/undrained_cut.toml" --stage "cut to 1.6 m" --range 0.8,2.0 --out "$work/cut"
 # The reference is the middle of the accepted band, the tolerance its half-width.
 low=$(python3 -c "print(0.95 * 3.83 * 0.3125)") high=$(python3 -c "print(1.05 * 4 * 0.3125)")
 "${check[@]}" "$work/cut" "$(python3 -c "print(($low + $high) / 2)")" \
-  "$(python3 -c "print(($high - $low) / ($high + $low))")"
+  "$(python3 -c "print(($high - $low) / ($high + $low))")" --limit 0.032

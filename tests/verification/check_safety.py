@@ -4,8 +4,12 @@ within a tolerance, the bracket no wider than the search's tolerance, and option
 mechanism of the first trial that failed, from its first and last frames:
   --toe-circle TOE_X,TOE_Y,CREST_X,H   the sliding soil reaches the toe, stays above it, and
                                        leaves the crest less than H behind it;
-  --deep TOE_Y,H                       the sliding soil reaches H/2 below the toe's level.
-Usage: check_safety.py DIR REFERENCE TOLERANCE [--toe-circle ...] [--deep ...]"""
+  --deep TOE_Y,H                       the sliding soil reaches H/2 below the toe's level;
+  --limit METRES                       the trials' displacement limit, which the scene leaves
+                                       to the default (2 % of the free surface's relief), is
+                                       that within 1 % (the stage's end has settled by
+                                       millimetres).
+Usage: check_safety.py DIR REFERENCE TOLERANCE [--toe-circle ...] [--deep ...] [--limit ...]"""
 import json
 import os
 import sys
@@ -49,6 +53,12 @@ def main():
     args = sys.argv[4:]
     for flag, values in zip(args[::2], args[1::2]):
         v = [float(x) for x in values.split(",")]
+        if flag == "--limit":
+            limit = stage.get("displacement_limit")
+            print(f"displacement limit {limit} m ({stage.get('displacement_limit_basis')}), "
+                  f"expected {v[0]} m")
+            ok &= limit is not None and abs(limit / v[0] - 1) <= 0.01
+            continue
         mass = sliding_soil(folder, first)
         if flag == "--toe-circle":
             toe_x, toe_y, crest_x, height = v

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "apps/iksph/safety_trial.hpp"
@@ -63,6 +64,23 @@ name = "stand"
 time = 1.0
 damping = )" +
          std::string(damped ? "true" : "false") + "\n";
+}
+
+// Particles on a lattice of spacing 0.5 m over [0, 10] x [0, 6] where `material_at` gives a
+// material (-1: none), as a stage's end state holds them.
+ParticleStore<2> lattice(const std::function<int(double, double)>& material_at) {
+  ParticleStore<2> store;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 12; ++j) {
+      const double x = (i + 0.5) * 0.5, y = (j + 0.5) * 0.5;
+      const int m = material_at(x, y);
+      if (m < 0) continue;
+      const Index p = store.add_particle();
+      store.real(Field::position, 0)[p] = x;
+      store.real(Field::position, 1)[p] = y;
+      store.integer(Field::material)[p] = m;
+    }
+  return store;
 }
 
 TrialCriteria criteria() {
@@ -146,8 +164,9 @@ TEST_CASE("soil back at the speed it began with stands though its energy ratio s
 TEST_CASE("a scene's trial criteria: the defaults and the [safety] table", "[unit][app][safety]") {
   const Scene plain = parse_scene_text(scene_text(R"(["gravity", "damping"])"), "cut.toml");
   const TrialCriteria c = app::trial_criteria(plain);
-  CHECK(c.materials == std::vector<int>{0});          // the plastic clay, not the rock
-  CHECK(c.displacement_limit == Approx(0.05 * 4.0));  // 5 % of the clay's 4 m
+  CHECK(c.materials == std::vector<int>{0});  // the plastic clay, not the rock
+  CHECK(c.displacement_limit == 0);           // set from each stage's end (below)
+  CHECK(c.soil_height == Approx(4.0));        // the clay's 4 m
   CHECK(c.time_limit == Approx(40 / 4.0));
   CHECK(c.settle_time == Approx(2 / 4.0));
   CHECK(c.equilibrium == Approx(1e-3));
@@ -198,4 +217,46 @@ TEST_CASE("a stage's end settles for trials once at rest, and says when it never
   const auto moving = app::settled(c, 10.0, 1.0, 1.0, 0.05);
   REQUIRE(moving);
   CHECK(moving->starts_with("still moving"));
+}
+
+TEST_CASE("the default displacement limit is 2 % of the free surface's relief",
+          "[unit][app][safety]") {
+  TrialCriteria c;
+  c.materials = {0};  // clay 0 is reduced; 1 is a wall or rock
+  c.soil_height = 5;
+  // A cut 1.5 m deep in clay 5 m high (over rock up to 1 m): the relief is the cut's height
+  // exactly, though the particles' centres lie a quarter metre below the surface.
+  const auto cut = [](double x, double y) {
+    if (y > 5 || (x > 5 && y > 3.5)) return -1;
+    return y < 1 ? 1 : 0;
+  };
+  const ParticleStore<2> cut_store = lattice(cut);
+  CHECK(app::surface_relief(cut_store, c.materials, 0.5) == Approx(1.5).epsilon(1e-12));
+  const app::DisplacementLimit limit = app::displacement_limit_for(c, cut_store, 0.5);
+  CHECK(limit.metres == Approx(0.03).epsilon(1e-12));
+  CHECK(limit.basis == "2 % of the free surface's relief, 1.5 m");
+
+  // A wall reaching 1.5 m above the ground and 3 m into it, soil only under it: the wall's
+  // columns are not the soil's surface, so the relief stays the cut's (3.0 m if they were).
+  const ParticleStore<2> walled = lattice([&](double x, double y) {
+    if (x > 2 && x < 3) return y < 6.5 ? (y < 2 ? 0 : 1) : -1;
+    return cut(x, y);
+  });
+  CHECK(app::surface_relief(walled, c.materials, 0.5) == Approx(1.5).epsilon(1e-12));
+
+  // Level ground: no relief, so 2 % of the soil's height; a scene's own limit wins.
+  const ParticleStore<2> level = lattice([](double, double y) { return y > 5 ? -1 : 0; });
+  CHECK(app::surface_relief(level, c.materials, 0.5) == 0);
+  const app::DisplacementLimit flat = app::displacement_limit_for(c, level, 0.5);
+  CHECK(flat.metres == Approx(0.1));
+  CHECK(flat.basis.find("no relief") != std::string::npos);
+  c.displacement_limit = 0.25;
+  CHECK(app::displacement_limit_for(c, cut_store, 0.5).metres == 0.25);
+
+  // Written beside the stage's end and read back by the trials, bit for bit.
+  const auto back = app::parse_limit_line(app::limit_line(limit));
+  REQUIRE(back);
+  CHECK(back->metres == limit.metres);
+  CHECK(back->basis == limit.basis);
+  CHECK_FALSE(app::parse_limit_line("at rest after 2 s"));
 }

@@ -440,8 +440,9 @@ class Run {
     note.stream() << *how << '\n' << limit_line(limit) << '\n';
     note.commit();
     if (!options_.quiet)
-      std::printf("stage %s: settled for trials, %s\n", scene_.stages[stage].name.c_str(),
-                  how->c_str());
+      std::printf("stage %s: settled for trials, %s; trials fail past %.4g m (%s)\n",
+                  scene_.stages[stage].name.c_str(), how->c_str(), limit.metres,
+                  limit.basis.c_str());
     sim_.restore(std::move(as_left));
     sim_.parameters().damped = scene_.stages[stage].damping;
   }

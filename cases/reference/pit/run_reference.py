@@ -254,6 +254,7 @@ def run_case(scene_name, ratio):
         parts.append(p)
         taken |= p
     tag = f"{os.path.splitext(scene_name)[0]}_{ratio if ratio is not None else 'none'}"
+    tag += "" if DX == 0.5 else f"_dx{DX:g}"  # the mesh spacing, set by a study that imports this
     os.makedirs(WORK, exist_ok=True)
     write_deck(os.path.join(WORK, tag + ".inp"), scene, materials, names, connectivity, centres,
                nx, ny, parts)

@@ -80,27 +80,6 @@ inline EightCandidates eight_candidates(const double* const (&x)[2], __m512d x0,
   c.within = _mm512_mask_cmp_pd_mask(c.valid, c.r2, limit, _CMP_LT_OQ);
   return c;
 }
-
-// Runs pair(j, c, in) for each eight of i's candidates [j_begin, j_end) with some within
-// r2max, `in` masking those within that do not coincide with i (no direction: no term);
-// returns how many were within, coincident ones counted. The passes in lanes (the moments,
-// the hourglass passes) walk their candidates with it; inlined, so that i's sums the pair
-// adds to stay in registers.
-template <class Pair>
-[[gnu::always_inline]] inline std::size_t each_eight_within(Index i, const double* const (&x)[2],
-                                                            Index j_begin, Index j_end, Real r2max,
-                                                            Pair&& pair) {
-  const __m512d xi = _mm512_set1_pd(x[0][i]), yi = _mm512_set1_pd(x[1][i]);
-  const __m512d limit = _mm512_set1_pd(r2max);
-  std::size_t kept = 0;
-  for (Index j = j_begin; j < j_end; j += 8) {
-    const EightCandidates c = eight_candidates(x, xi, yi, j, j_end, limit);
-    if (c.within == 0) continue;
-    kept += _mm_popcnt_u32(c.within);
-    pair(j, c, _mm512_mask_cmp_pd_mask(c.within, c.r2, _mm512_set1_pd(0), _CMP_NEQ_OQ));
-  }
-  return kept;
-}
 #endif
 
 #if IKSPH_WITHIN_SUPPORT_AVX512

@@ -133,11 +133,17 @@ struct RatePairLanes {
     // The arrays' addresses in registers: a copy the partners' stores cannot alias.
     const RatePairData<2> data = d;
     const double* const x[2] = {pos.x[0], pos.x[1]};
-    return each_eight_within(
-        i, x, j_begin, j_end, r2max, [&](Index j, const EightCandidates& c, __mmask8 in) {
-          const V xij[2] = {c.dx, c.dy};
-          add_pair_terms<2, Terms>(data, o, Partner{j, in}, xij, c.r2, gradient_factor(in, c.r2));
-        });
+    const V x0 = all(x[0][i]), y0 = all(x[1][i]), limit = all(r2max);
+    std::size_t kept = 0;
+    for (Index j = j_begin; j < j_end; j += 8) {
+      const EightCandidates c = eight_candidates(x, x0, y0, j, j_end, limit);
+      if (c.within == 0) continue;
+      kept += _mm_popcnt_u32(c.within);
+      const __mmask8 in = _mm512_mask_cmp_pd_mask(c.within, c.r2, all(0), _CMP_NEQ_OQ);
+      const V xij[2] = {c.dx, c.dy};
+      add_pair_terms<2, Terms>(data, o, Partner{j, in}, xij, c.r2, gradient_factor(in, c.r2));
+    }
+    return kept;
   }
 
   V gradient_factor(__mmask8 in, V r2) const { return lane_gradient_factor(kernel_scales, in, r2); }

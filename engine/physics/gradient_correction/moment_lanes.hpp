@@ -44,22 +44,30 @@ struct MomentLanes {
                                                 Index j_begin, Index j_end, Real r2max) const {
     const MomentPair<2> data = d;  // addresses in registers, unaliased by the stores
     const double* const x[2] = {pos.x[0], pos.x[1]};
-    return each_eight_within(
-        i, x, j_begin, j_end, r2max, [&](Index j, const EightCandidates& c, __mmask8 in) {
-          const V f = lane_gradient_factor(scales, in, c.r2);
-          const V vi = _mm512_mul_pd(_mm512_maskz_loadu_pd(in, data.volume + j), f);
-          const V vj = _mm512_mul_pd(o.volume, f);
-          const V xij[2] = {c.dx, c.dy};
-          for (int p = 0; p < 2; ++p)
-            for (int q = p; q < 2; ++q) {
-              const V xx = _mm512_mul_pd(xij[p], xij[q]);
-              Real* const theirs = data.moment[sym_index<2>(p, q)] + j;
-              o.moment[sym_index<2>(p, q)] =
-                  _mm512_mask3_fnmadd_pd(vi, xx, o.moment[sym_index<2>(p, q)], in);
-              _mm512_mask_storeu_pd(theirs, in,
-                                    _mm512_fnmadd_pd(vj, xx, _mm512_maskz_loadu_pd(in, theirs)));
-            }
-        });
+    const V xi = _mm512_set1_pd(x[0][i]), yi = _mm512_set1_pd(x[1][i]);
+    const V limit = _mm512_set1_pd(r2max);
+    std::size_t kept = 0;
+    for (Index j = j_begin; j < j_end; j += 8) {
+      const EightCandidates c = eight_candidates(x, xi, yi, j, j_end, limit);
+      if (c.within == 0) continue;
+      kept += _mm_popcnt_u32(c.within);
+      // Coincident partners have no direction: no term.
+      const __mmask8 in = _mm512_mask_cmp_pd_mask(c.within, c.r2, _mm512_set1_pd(0), _CMP_NEQ_OQ);
+      const V f = lane_gradient_factor(scales, in, c.r2);
+      const V vi = _mm512_mul_pd(_mm512_maskz_loadu_pd(in, data.volume + j), f);
+      const V vj = _mm512_mul_pd(o.volume, f);
+      const V xij[2] = {c.dx, c.dy};
+      for (int p = 0; p < 2; ++p)
+        for (int q = p; q < 2; ++q) {
+          const V xx = _mm512_mul_pd(xij[p], xij[q]);
+          Real* const theirs = data.moment[sym_index<2>(p, q)] + j;
+          o.moment[sym_index<2>(p, q)] =
+              _mm512_mask3_fnmadd_pd(vi, xx, o.moment[sym_index<2>(p, q)], in);
+          _mm512_mask_storeu_pd(theirs, in,
+                                _mm512_fnmadd_pd(vj, xx, _mm512_maskz_loadu_pd(in, theirs)));
+        }
+    }
+    return kept;
   }
 };
 

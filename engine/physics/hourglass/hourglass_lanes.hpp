@@ -47,11 +47,17 @@ template <class Pair>
                                                      Index j_begin, Index j_end, Real r2max,
                                                      const Index* material, Pair&& pair) {
   const double* const x[2] = {pos.x[0], pos.x[1]};
-  return each_eight_within(i, x, j_begin, j_end, r2max,
-                           [&](Index j, const EightCandidates& c, __mmask8 in) {
-                             in = same_material(in, material, j, material[i]);
-                             if (in != 0) pair(j, c, in);
-                           });
+  const V xi = all(x[0][i]), yi = all(x[1][i]), limit = all(r2max);
+  std::size_t kept = 0;
+  for (Index j = j_begin; j < j_end; j += 8) {
+    const EightCandidates c = eight_candidates(x, xi, yi, j, j_end, limit);
+    if (c.within == 0) continue;
+    kept += _mm_popcnt_u32(c.within);
+    const __mmask8 in = same_material(_mm512_mask_cmp_pd_mask(c.within, c.r2, all(0), _CMP_NEQ_OQ),
+                                      material, j, material[i]);
+    if (in != 0) pair(j, c, in);
+  }
+  return kept;
 }
 
 }  // namespace hourglass_lanes

@@ -330,7 +330,8 @@ def plot_safety(folder):
             ax.semilogy([t["factor"] for t in group],
                         [max(t["largest_control_displacement"], 1e-9) for t in group], style,
                         color="tab:green" if label == "stood" else "tab:red", label=label, ms=7)
-        ax.axhline(limit, color="0.4", ls="--", lw=1, label=f"limit {limit:.3g} m")
+        if limit is not None:  # None: a base folder of a version that did not write it
+            ax.axhline(limit, color="0.4", ls="--", lw=1, label=f"limit {limit:.3g} m")
         ax.set_xlabel("strength reduction factor F")
         ax.set_ylabel("control displacement in the trial (m)")
         ax.set_title(f"{result['scene']}, after '{stage['stage']}': F = {stage['factor']:.4g}")

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <optional>
@@ -569,13 +570,11 @@ int trial_scene(const Scene& scene, const RunOptions& options, std::uint64_t bas
   Run<D> run(scene, options, std::move(c.state));
   // The limit the base run found for this stage's end (older folders: from the trial's start).
   TrialCriteria criteria = trial_criteria(scene);
-  std::string note_limit;
-  std::ifstream note(stage_note_path(options.trial_from, stage));
-  std::getline(std::getline(note, note_limit), note_limit);
-  const auto noted = parse_limit_line(note_limit);
+  std::ifstream file(stage_note_path(options.trial_from, stage));
+  const StageNote note = parse_stage_note(std::string(std::istreambuf_iterator<char>(file), {}));
   criteria.displacement_limit =
-      noted ? noted->metres
-            : displacement_limit_for(criteria, run.sim().particles(), scene.spacing).metres;
+      note.limit ? note.limit->metres
+                 : displacement_limit_for(criteria, run.sim().particles(), scene.spacing).metres;
   TrialJudge judge(std::move(criteria));
   const TrialVerdict verdict = run.drive_trial(judge);
   auto& sim = run.sim();

@@ -342,10 +342,9 @@ int safety(const SafetyOptions& given) {
   }
   for (auto& s : stages) {
     fs::create_directories(s.dir);
-    std::istringstream text(read_text(stage_note_path(dir / "base", s.stage)));
-    std::getline(text, s.start_state);
-    std::string limit;
-    if (std::getline(text, limit)) s.limit = parse_limit_line(limit);
+    const StageNote note = parse_stage_note(read_text(stage_note_path(dir / "base", s.stage)));
+    s.start_state = note.start_state;
+    s.limit = note.limit;
     if (s.fails_at_full_strength()) {
       std::printf(
           "safety: stage '%s' fails at full strength, F < 1: it did not come to rest "

@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,13 +34,15 @@
 namespace iksph::app {
 
 struct TrialCriteria {
-  std::vector<int> materials;     // indices of the materials whose strength is reduced
-  std::vector<double> control;    // a point, or empty: the largest displacement
-  double displacement_limit = 0;  // m; 0 until a stage's end sets it (displacement_limit_for)
-  double soil_height = 0;         // m: the reduced bodies' vertical span
-  double equilibrium = 1e-3;      // of the trial's peak kinetic energy
-  double settle_time = 0;         // s, before which no trial stands
-  double time_limit = 0;          // s
+  std::vector<int> materials;   // indices of the materials whose strength is reduced
+  std::vector<double> control;  // a point, or empty: the largest displacement
+  // m: the scene's, or 0 until a stage's end sets it (displacement_limit_for, on criteria
+  // straight from trial_criteria: once set, it reads as the scene's)
+  double displacement_limit = 0;
+  double soil_height = 0;     // m: the reduced bodies' vertical span
+  double equilibrium = 1e-3;  // of the trial's peak kinetic energy
+  double settle_time = 0;     // s, before which no trial stands
+  double time_limit = 0;      // s
 };
 
 // The criteria the scene's [safety] table gives, its defaults filled in. Throws InputError
@@ -148,11 +151,28 @@ inline std::string limit_line(const DisplacementLimit& limit) {
   return text + limit.basis;
 }
 
+std::optional<DisplacementLimit> parse_limit_line(const std::string& line);
+
+// What the base run wrote beside a settled stage end: how the settling ended (its first
+// line) and the trials' displacement limit (its second; absent from older folders).
+struct StageNote {
+  std::string start_state;
+  std::optional<DisplacementLimit> limit;
+};
+inline StageNote parse_stage_note(const std::string& text) {
+  StageNote note;
+  std::istringstream lines(text);
+  std::string limit;
+  std::getline(lines, note.start_state);
+  if (std::getline(lines, limit)) note.limit = parse_limit_line(limit);
+  return note;
+}
+
 inline std::optional<DisplacementLimit> parse_limit_line(const std::string& line) {
   DisplacementLimit limit;
   int end = 0;
   if (std::sscanf(line.c_str(), "displacement limit %lf m: %n", &limit.metres, &end) != 1 ||
-      end == 0 || !(limit.metres > 0))
+      end == 0 || !(limit.metres > 0) || !std::isfinite(limit.metres))
     return std::nullopt;
   limit.basis = line.substr(static_cast<std::size_t>(end));
   return limit;

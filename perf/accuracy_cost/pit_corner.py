@@ -18,8 +18,8 @@ into the soil below the pit, (75 + s / sqrt 2, 67 - s / sqrt 2) for s = 0.5 ... 
   the element-centre stresses interpolated bilinearly.
 
 usage: pit_corner.py OUT [--spacings 0.5,0.25] [--binary build/release/apps/iksph] [--threads N]
-Writes OUT/pit_corner.csv and OUT/pit_corner.png, runs what is not in OUT yet (about 15 min on
-2 cores, most of it the SPH run at 0.25 m).
+Writes OUT/pit_corner.csv and OUT/pit_corner.png, runs what is not in OUT yet (the SPH run at
+0.25 m is most of it: 22,234 steps of 208,000 particles; perf/RESULTS.md has the times).
 """
 import argparse
 import csv

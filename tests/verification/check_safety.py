@@ -7,8 +7,8 @@ mechanism of the first trial that failed, from its first and last frames:
   --deep TOE_Y,H                       the sliding soil reaches H/2 below the toe's level;
   --limit METRES                       the trials' displacement limit, which the scene leaves
                                        to the default (2 % of the free surface's relief), is
-                                       that within 1 % (the stage's end has settled by
-                                       millimetres).
+                                       that within 1 % (the stage's end, where it is
+                                       measured, has moved by millimetres since the start).
 Usage: check_safety.py DIR REFERENCE TOLERANCE [--toe-circle ...] [--deep ...] [--limit ...]"""
 import json
 import os

@@ -236,8 +236,9 @@ TEST_CASE("the default displacement limit is 2 % of the free surface's relief",
   CHECK(limit.metres == Approx(0.03).epsilon(1e-12));
   CHECK(limit.basis == "2 % of the free surface's relief, 1.5 m");
 
-  // A wall reaching 1.5 m above the ground and 3 m into it, soil only under it: the wall's
-  // columns are not the soil's surface, so the relief stays the cut's (3.0 m if they were).
+  // A wall reaching 1 m above the ground (the lattice's top row) and 3 m into it, soil only
+  // under it: the wall's columns are not the soil's surface, so the relief stays the cut's
+  // (2.5 m if they were).
   const ParticleStore<2> walled = lattice([&](double x, double y) {
     if (x > 2 && x < 3) return y < 6.5 ? (y < 2 ? 0 : 1) : -1;
     return cut(x, y);
@@ -259,4 +260,13 @@ TEST_CASE("the default displacement limit is 2 % of the free surface's relief",
   CHECK(back->metres == limit.metres);
   CHECK(back->basis == limit.basis);
   CHECK_FALSE(app::parse_limit_line("at rest after 2 s"));
+  CHECK_FALSE(app::parse_limit_line("displacement limit inf m: 2 % of the relief"));
+  const app::StageNote both = app::parse_stage_note("at rest after 2 s\n" + app::limit_line(limit));
+  CHECK(both.start_state == "at rest after 2 s");
+  REQUIRE(both.limit);
+  CHECK(both.limit->metres == limit.metres);
+  // A note of an older version has only the first line: the trials find the limit themselves.
+  const app::StageNote old = app::parse_stage_note("still moving after 6 s\n");
+  CHECK(old.start_state == "still moving after 6 s");
+  CHECK_FALSE(old.limit);
 }

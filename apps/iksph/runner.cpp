@@ -570,8 +570,7 @@ int trial_scene(const Scene& scene, const RunOptions& options, std::uint64_t bas
   Run<D> run(scene, options, std::move(c.state));
   // The limit the base run found for this stage's end (older folders: from the trial's start).
   TrialCriteria criteria = trial_criteria(scene);
-  std::ifstream file(stage_note_path(options.trial_from, stage));
-  const StageNote note = parse_stage_note(std::string(std::istreambuf_iterator<char>(file), {}));
+  const StageNote note = read_stage_note(options.trial_from, stage);
   criteria.displacement_limit =
       note.limit ? note.limit->metres
                  : displacement_limit_for(criteria, run.sim().particles(), scene.spacing).metres;
@@ -689,6 +688,12 @@ fs::path stage_checkpoint_path(const fs::path& dir, std::size_t stage) {
 
 fs::path stage_note_path(const fs::path& dir, std::size_t stage) {
   return fs::path(stage_checkpoint_path(dir, stage)).replace_extension(".txt");
+}
+
+StageNote read_stage_note(const fs::path& dir, std::size_t stage) {
+  std::ifstream file(stage_note_path(dir, stage));
+  if (!file) throw InputError(stage_note_path(dir, stage).string() + ": cannot be read");
+  return parse_stage_note(std::string(std::istreambuf_iterator<char>(file), {}));
 }
 
 int check(const Scene& scene) {

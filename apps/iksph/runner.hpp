@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "apps/iksph/options.hpp"
+#include "apps/iksph/safety_trial.hpp"
 #include "engine/scene/scene.hpp"
 
 namespace iksph::app {
@@ -24,5 +25,7 @@ std::filesystem::path stage_checkpoint_path(const std::filesystem::path& dir, st
 // Beside it, how that state settled (its first line) and the trials' displacement limit (its
 // second, limit_line).
 std::filesystem::path stage_note_path(const std::filesystem::path& dir, std::size_t stage);
+// That note, read; throws InputError where there is none.
+StageNote read_stage_note(const std::filesystem::path& dir, std::size_t stage);
 
 }  // namespace iksph::app

@@ -342,7 +342,7 @@ int safety(const SafetyOptions& given) {
   }
   for (auto& s : stages) {
     fs::create_directories(s.dir);
-    const StageNote note = parse_stage_note(read_text(stage_note_path(dir / "base", s.stage)));
+    const StageNote note = read_stage_note(dir / "base", s.stage);
     s.start_state = note.start_state;
     s.limit = note.limit;
     if (s.fails_at_full_strength()) {

@@ -34,15 +34,14 @@
 namespace iksph::app {
 
 struct TrialCriteria {
-  std::vector<int> materials;   // indices of the materials whose strength is reduced
-  std::vector<double> control;  // a point, or empty: the largest displacement
-  // m: the scene's, or 0 until a stage's end sets it (displacement_limit_for, on criteria
-  // straight from trial_criteria: once set, it reads as the scene's)
-  double displacement_limit = 0;
-  double soil_height = 0;     // m: the reduced bodies' vertical span
-  double equilibrium = 1e-3;  // of the trial's peak kinetic energy
-  double settle_time = 0;     // s, before which no trial stands
-  double time_limit = 0;      // s
+  std::vector<int> materials;     // indices of the materials whose strength is reduced
+  std::vector<double> control;    // a point, or empty: the largest displacement
+  double scene_limit = 0;         // m: safety.displacement_limit, 0 where the scene gives none
+  double displacement_limit = 0;  // m: the limit in effect (displacement_limit_for)
+  double soil_height = 0;         // m: the reduced bodies' vertical span
+  double equilibrium = 1e-3;      // of the trial's peak kinetic energy
+  double settle_time = 0;         // s, before which no trial stands
+  double time_limit = 0;          // s
 };
 
 // The criteria the scene's [safety] table gives, its defaults filled in. Throws InputError
@@ -71,9 +70,9 @@ inline TrialCriteria trial_criteria(const Scene& scene) {
       top = std::max(top, b.box.upper.back());
     }
   c.control = safety.control;
-  c.displacement_limit = safety.displacement_limit;
+  c.scene_limit = c.displacement_limit = safety.displacement_limit;
   c.soil_height = std::max(top - bottom, 0.0);
-  if (!(c.displacement_limit > 0) && !(c.soil_height > 0))
+  if (!(c.scene_limit > 0) && !(c.soil_height > 0))
     throw InputError(scene.source +
                      ": [safety] no body of the reduced materials to measure; "
                      "give safety.displacement_limit");
@@ -131,7 +130,7 @@ template <int D>
 DisplacementLimit displacement_limit_for(const TrialCriteria& c, const ParticleStore<D>& store,
                                          double spacing) {
   char text[160];
-  if (c.displacement_limit > 0) return {c.displacement_limit, "safety.displacement_limit"};
+  if (c.scene_limit > 0) return {c.scene_limit, "safety.displacement_limit"};
   const double relief = surface_relief(store, c.materials, spacing);
   if (relief >= 2 * spacing) {
     std::snprintf(text, sizeof text, "2 %% of the free surface's relief, %.4g m", relief);
@@ -151,7 +150,15 @@ inline std::string limit_line(const DisplacementLimit& limit) {
   return text + limit.basis;
 }
 
-std::optional<DisplacementLimit> parse_limit_line(const std::string& line);
+inline std::optional<DisplacementLimit> parse_limit_line(const std::string& line) {
+  DisplacementLimit limit;
+  int end = 0;
+  if (std::sscanf(line.c_str(), "displacement limit %lf m: %n", &limit.metres, &end) != 1 ||
+      end == 0 || !(limit.metres > 0) || !std::isfinite(limit.metres))
+    return std::nullopt;
+  limit.basis = line.substr(static_cast<std::size_t>(end));
+  return limit;
+}
 
 // What the base run wrote beside a settled stage end: how the settling ended (its first
 // line) and the trials' displacement limit (its second; absent from older folders).
@@ -166,16 +173,6 @@ inline StageNote parse_stage_note(const std::string& text) {
   std::getline(lines, note.start_state);
   if (std::getline(lines, limit)) note.limit = parse_limit_line(limit);
   return note;
-}
-
-inline std::optional<DisplacementLimit> parse_limit_line(const std::string& line) {
-  DisplacementLimit limit;
-  int end = 0;
-  if (std::sscanf(line.c_str(), "displacement limit %lf m: %n", &limit.metres, &end) != 1 ||
-      end == 0 || !(limit.metres > 0) || !std::isfinite(limit.metres))
-    return std::nullopt;
-  limit.basis = line.substr(static_cast<std::size_t>(end));
-  return limit;
 }
 
 // The base run's settling of a stage's end state before trials start from it (the source's

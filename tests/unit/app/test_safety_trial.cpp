@@ -178,6 +178,7 @@ TEST_CASE("a scene's trial criteria: the defaults and the [safety] table", "[uni
                                        "cut.toml");
   const TrialCriteria g = app::trial_criteria(given);
   CHECK(g.displacement_limit == Approx(0.02));
+  CHECK(g.scene_limit == Approx(0.02));
   CHECK(g.time_limit == Approx(3.0));
   CHECK(g.control == std::vector<double>{9.5, 4.75});
 }
@@ -251,7 +252,7 @@ TEST_CASE("the default displacement limit is 2 % of the free surface's relief",
   const app::DisplacementLimit flat = app::displacement_limit_for(c, level, 0.5);
   CHECK(flat.metres == Approx(0.1));
   CHECK(flat.basis.find("no relief") != std::string::npos);
-  c.displacement_limit = 0.25;
+  c.scene_limit = 0.25;
   CHECK(app::displacement_limit_for(c, cut_store, 0.5).metres == 0.25);
 
   // Written beside the stage's end and read back by the trials, bit for bit.

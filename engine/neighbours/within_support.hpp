@@ -80,6 +80,32 @@ inline EightCandidates eight_candidates(const double* const (&x)[2], __m512d x0,
   c.within = _mm512_mask_cmp_pd_mask(c.valid, c.r2, limit, _CMP_LT_OQ);
   return c;
 }
+
+// The same in 3D, for the pair terms in lanes. r^2 = (dx^2 + dy^2) + dz^2 with each
+// operation rounded; the scalar form (Eigen's 3-vector, which GCC may contract) can round
+// it otherwise, so a candidate within an ulp of the support's radius may fall to one path
+// and not the other. Such a pair adds nothing to first order (the kernel's gradient
+// vanishes there as (2 - q)^2).
+struct EightCandidates3 {
+  __mmask8 valid, within;
+  __m512d d[3], r2;
+};
+
+inline EightCandidates3 eight_candidates(const double* const (&x)[3], const __m512d (&xi)[3],
+                                         Index j, Index j_end, __m512d limit) {
+  EightCandidates3 c;
+  const Index left = j_end - j;
+  c.valid = left >= 8 ? __mmask8(0xff) : __mmask8((1u << left) - 1);
+  constexpr int nearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+  c.r2 = _mm512_setzero_pd();
+  for (int k = 0; k < 3; ++k) {
+    c.d[k] = _mm512_sub_pd(xi[k], _mm512_maskz_loadu_pd(c.valid, x[k] + j));
+    c.r2 = _mm512_maskz_add_round_pd(
+        c.valid, c.r2, _mm512_maskz_mul_round_pd(c.valid, c.d[k], c.d[k], nearest), nearest);
+  }
+  c.within = _mm512_mask_cmp_pd_mask(c.valid, c.r2, limit, _CMP_LT_OQ);
+  return c;
+}
 #endif
 
 #if IKSPH_WITHIN_SUPPORT_AVX512

@@ -1,4 +1,5 @@
-// The pair terms of pair_terms.hpp for 2D in double, eight candidates at a time with AVX-512:
+// The pair terms of pair_terms.hpp in 2D and 3D in double, eight candidates at a time with
+// AVX-512:
 // the functor takes each range of i's candidates straight from the cell-sorted arrays (the
 // partners of a range are adjacent in memory), tests the distance in vector lanes and works
 // out the terms of the pairs within the support, masked, with no gathering of the pairs
@@ -14,7 +15,10 @@
 // count (the traversal is the same) and agrees with RatePair to round-off
 // (tests/unit/physics/test_rate_pair_lanes.cpp, in the builds with AVX-512: release).
 // Takes every term but the artificial stress, whose kernel value W(r) has no lane form yet;
-// that term and cracks (the crack filter takes pairs one by one) take RatePair.
+// that term and cracks (the crack filter takes pairs one by one) take RatePair. In 3D the
+// distance test's r^2 may round unlike the gathered path's (within_support.hpp), so a pair
+// within an ulp of the support's radius may be kept by one path alone; it adds nothing to
+// first order.
 #pragma once
 
 #include "engine/neighbours/within_support.hpp"
@@ -27,15 +31,15 @@ namespace iksph {
 
 // Whether a step's pair terms take the lanes (double precision is in the macro).
 template <int D, class Terms>
-inline constexpr bool rate_pair_in_lanes = bool(IKSPH_RATE_PAIR_LANES) && D == 2 &&
+inline constexpr bool rate_pair_in_lanes = bool(IKSPH_RATE_PAIR_LANES) && (D == 2 || D == 3) &&
                                            !Terms::artificial_stress;
 
 #if IKSPH_RATE_PAIR_LANES
 
 // CubicSpline::from_squared in lanes (both pieces, one kept), in the lanes of `in` only (no
 // 0/0 from empty lanes to raise a flag). Shared with the hourglass passes' lanes.
-inline __m512d lane_gradient_factor(const CubicSpline<2>::FactorScales& k, __mmask8 in,
-                                    __m512d r2_in) {
+template <class FactorScales>
+inline __m512d lane_gradient_factor(const FactorScales& k, __mmask8 in, __m512d r2_in) {
   typedef double V __attribute__((vector_size(64)));
   const auto all = [](Real value) -> V { return _mm512_set1_pd(value); };
   const V r2 = r2_in;
@@ -47,19 +51,19 @@ inline __m512d lane_gradient_factor(const CubicSpline<2>::FactorScales& k, __mma
   return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, all(1), _CMP_LT_OQ), far, near);
 }
 
-template <class Terms>
+template <int D, class Terms>
 struct RatePairLanes {
   // GCC's vector type (+ - * / act lane by lane): __m512d without its may_alias attribute,
   // which a template argument would drop with a warning.
   typedef double V __attribute__((vector_size(64)));
-  static_assert(rate_pair_in_lanes<2, Terms>, "the lanes do not take these terms");
-  RatePairData<2> d;
-  CubicSpline<2>::FactorScales kernel_scales;  // worked out once
+  static_assert(rate_pair_in_lanes<D, Terms>, "the lanes do not take these terms");
+  RatePairData<D> d;
+  typename CubicSpline<D>::FactorScales kernel_scales;  // worked out once
 
-  RatePairLanes(const RatePairData<2>& data, const CubicSpline<2>& kernel)
+  RatePairLanes(const RatePairData<D>& data, const CubicSpline<D>& kernel)
       : d(data), kernel_scales(kernel.factor_scales()) {}
 
-  using Own = PairOwn<2, V>;
+  using Own = PairOwn<D, V>;
 
   static V all(Real value) { return _mm512_set1_pd(value); }
   // The zero-masked forms with every lane set (0xff) stand for the plain intrinsics, whose
@@ -82,31 +86,36 @@ struct RatePairLanes {
     }
   };
 
-  Own own(Index i) const { return pair_own<2, Terms, V>(d, i, Partner::splat); }
+  Own own(Index i) const { return pair_own<D, Terms, V>(d, i, Partner::splat); }
 
+  // i's sums, 1 + D + D^2 + 1 of them (8 in 2D, 14 in 3D), added across their lanes eight
+  // at a time.
   void flush(const Own& o, Index i) const {
-    const V sums[8] = {o.drho,
-                       o.acceleration[0],
-                       o.acceleration[1],
-                       o.velocity_gradient[0],
-                       o.velocity_gradient[1],
-                       o.velocity_gradient[2],
-                       o.velocity_gradient[3],
-                       o.denergy};
-    alignas(64) Real total[8];
-    _mm512_store_pd(total, sums_across_lanes(sums));
+    constexpr int count = 2 + D + D * D, blocks = (count + 7) / 8;
+    V sums[8 * blocks];
+    sums[0] = o.drho;
+    for (int k = 0; k < D; ++k)
+      sums[1 + k] = o.acceleration[k];
+    for (int k = 0; k < D * D; ++k)
+      sums[1 + D + k] = o.velocity_gradient[k];
+    sums[count - 1] = o.denergy;
+    for (int k = count; k < 8 * blocks; ++k)
+      sums[k] = all(0);
+    alignas(64) Real total[8 * blocks];
+    for (int b = 0; b < blocks; ++b)
+      _mm512_store_pd(total + 8 * b, sums_across_lanes(sums + 8 * b));
     d.drho[i] += total[0];
-    for (int k = 0; k < 2; ++k)
+    for (int k = 0; k < D; ++k)
       d.acceleration[k][i] += total[1 + k];
-    for (int k = 0; k < 4; ++k)
-      d.velocity_gradient[k][i] += total[3 + k];
-    if constexpr (Terms::energy) d.denergy[i] += total[7];
+    for (int k = 0; k < D * D; ++k)
+      d.velocity_gradient[k][i] += total[1 + D + k];
+    if constexpr (Terms::energy) d.denergy[i] += total[count - 1];
   }
 
   // Lane k of the result: the sum of s[k]'s lanes, all eight at once, in a fixed order (three
   // rounds of pairing lanes, then 128- and 256-bit halves). A tree per vector took a quarter
   // of the pair phase's instructions.
-  static V sums_across_lanes(const V (&s)[8]) {
+  static V sums_across_lanes(const V* s) {
     V pairs[4], quads[2];
     for (int m = 0; m < 4; ++m)  // [a0+a1, b0+b1, a2+a3, b2+b3, ...] of a = s[2m], b = s[2m+1]
       pairs[m] = _mm512_maskz_unpacklo_pd(0xff, s[2 * m], s[2 * m + 1]) +
@@ -128,20 +137,36 @@ struct RatePairLanes {
   // (coincident particles counted, though they add nothing: no direction, no gradient).
   // Inlined into the traversal, where i's sums are a local whose address does not escape:
   // out of line they would go through memory at every masked store, which may alias them.
-  [[gnu::always_inline]] std::size_t candidates(Own& o, Index i, const PositionView<2>& pos,
+  [[gnu::always_inline]] std::size_t candidates(Own& o, Index i, const PositionView<D>& pos,
                                                 Index j_begin, Index j_end, Real r2max) const {
     // The arrays' addresses in registers: a copy the partners' stores cannot alias.
-    const RatePairData<2> data = d;
-    const double* const x[2] = {pos.x[0], pos.x[1]};
-    const V x0 = all(x[0][i]), y0 = all(x[1][i]), limit = all(r2max);
+    const RatePairData<D> data = d;
+    const V limit = all(r2max);
     std::size_t kept = 0;
-    for (Index j = j_begin; j < j_end; j += 8) {
-      const EightCandidates c = eight_candidates(x, x0, y0, j, j_end, limit);
-      if (c.within == 0) continue;
-      kept += _mm_popcnt_u32(c.within);
-      const __mmask8 in = _mm512_mask_cmp_pd_mask(c.within, c.r2, all(0), _CMP_NEQ_OQ);
-      const V xij[2] = {c.dx, c.dy};
-      add_pair_terms<2, Terms>(data, o, Partner{j, in}, xij, c.r2, gradient_factor(in, c.r2));
+    // Written out in each dimension: a shared lambda would capture i's sums, which GCC then
+    // keeps in memory (db587c2 measured 66 % on the pair phase).
+    if constexpr (D == 2) {
+      const double* const x[2] = {pos.x[0], pos.x[1]};
+      const V x0 = all(x[0][i]), y0 = all(x[1][i]);
+      for (Index j = j_begin; j < j_end; j += 8) {
+        const EightCandidates c = eight_candidates(x, x0, y0, j, j_end, limit);
+        if (c.within == 0) continue;
+        kept += _mm_popcnt_u32(c.within);
+        const __mmask8 in = _mm512_mask_cmp_pd_mask(c.within, c.r2, all(0), _CMP_NEQ_OQ);
+        const V xij[2] = {c.dx, c.dy};
+        add_pair_terms<2, Terms>(data, o, Partner{j, in}, xij, c.r2, gradient_factor(in, c.r2));
+      }
+    } else {
+      const double* const x[3] = {pos.x[0], pos.x[1], pos.x[2]};
+      const __m512d xi[3] = {all(x[0][i]), all(x[1][i]), all(x[2][i])};
+      for (Index j = j_begin; j < j_end; j += 8) {
+        const EightCandidates3 c = eight_candidates(x, xi, j, j_end, limit);
+        if (c.within == 0) continue;
+        kept += _mm_popcnt_u32(c.within);
+        const __mmask8 in = _mm512_mask_cmp_pd_mask(c.within, c.r2, all(0), _CMP_NEQ_OQ);
+        const V xij[3] = {c.d[0], c.d[1], c.d[2]};
+        add_pair_terms<3, Terms>(data, o, Partner{j, in}, xij, c.r2, gradient_factor(in, c.r2));
+      }
     }
     return kept;
   }

@@ -22,70 +22,83 @@ namespace {
 
 constexpr Real kDx = 0.1, kH = 1.3 * kDx;
 
-// A jittered lattice with random mid-step inputs, and room for the rates.
+// A jittered lattice with random mid-step inputs, and room for the rates. In 2D with two
+// coincident particles and one at almost exactly the support's radius; in 3D, whose distance
+// test may round r^2 unlike the gathered path's (within_support.hpp), without the latter.
+template <int D>
 struct PairInputs {
-  ParticleStore<2> store = test::lattice<2>(30, kDx, 0.3, 5);
-  CellGrid<2> grid;
-  // v (2), S (3), rho, c, volume, eta, M^-1 (3), Q = sigma M^-1 (4), 1 / rho
+  static constexpr int NS = symmetric_components<D>;
+  // the inputs' offsets: v (D), S (NS), rho, c, volume, eta, M^-1 (NS), Q = sigma M^-1
+  // (D^2), 1 / rho
+  static constexpr int kS = D, kRho = kS + NS, kC = kRho + 1, kVolume = kC + 1, kEta = kVolume + 1,
+                       kMoment = kEta + 1, kQ = kMoment + NS, kInverseRho = kQ + D * D,
+                       kInputs = kInverseRho + 1;
+  // the rates' offsets: drho, acceleration (D), L (D^2), de
+  static constexpr int kAcceleration = 1, kGradient = 1 + D, kEnergy = 1 + D + D * D,
+                       kRates = kEnergy + 1;
+  ParticleStore<D> store = test::lattice<D>(D == 2 ? 30 : 10, kDx, 0.3, 5);
+  CellGrid<D> grid;
   std::vector<std::vector<Real>> inputs;
-  std::vector<std::vector<Real>> rates;  // drho, acceleration (2), L (4), de
+  std::vector<std::vector<Real>> rates;
 
   PairInputs() {
-    // Two coincident particles and one at almost exactly the support's radius.
-    test::add_at(store, store.position_of(17));
-    test::add_at(store, Vec<2>(store.position_of(40) + Vec<2>(2 * kH * (1 - 1e-15), 0)));
+    if constexpr (D == 2) {
+      test::add_at(store, store.position_of(17));
+      test::add_at(store, Vec<2>(store.position_of(40) + Vec<2>(2 * kH * (1 - 1e-15), 0)));
+    } else {
+      test::add_at(store, store.position_of(17));
+    }
     grid.fit(store, 2 * kH, std::nullopt);
     grid.sort(store);
     std::mt19937 rng(3);
     std::uniform_real_distribution<Real> u(-1, 1);
     const Index n = store.size();
-    inputs.assign(17, std::vector<Real>(n));
+    inputs.assign(kInputs, std::vector<Real>(n));
     for (Index i = 0; i < n; ++i) {
-      for (int k = 0; k < 2; ++k)
+      for (int k = 0; k < D; ++k)
         inputs[k][i] = u(rng);  // v, m/s
-      for (int k = 2; k < 5; ++k)
-        inputs[k][i] = 0.1 * u(rng);             // sigma / rho^2: of the size of Pi_ij here
-      inputs[5][i] = 1000 * (1 + 0.1 * u(rng));  // rho
-      inputs[6][i] = 50 * (1 + 0.1 * u(rng));    // c
-      inputs[7][i] = 0.01 * (1 + 0.1 * u(rng));  // m / rho
-      inputs[8][i] = i % 5 == 0 ? 0 : 0.5 * (1 + u(rng));  // eta: some failed
-      // An inverse moment near the identity, symmetric positive definite.
-      inputs[9][i] = 1 + 0.2 * u(rng);
-      inputs[10][i] = 1 + 0.2 * u(rng);
-      inputs[11][i] = 0.2 * u(rng);
+      for (int k = 0; k < NS; ++k)
+        inputs[kS + k][i] = 0.1 * u(rng);              // sigma / rho^2: of the size of Pi_ij here
+      inputs[kRho][i] = 1000 * (1 + 0.1 * u(rng));     // rho
+      inputs[kC][i] = 50 * (1 + 0.1 * u(rng));         // c
+      inputs[kVolume][i] = 0.01 * (1 + 0.1 * u(rng));  // m / rho
+      inputs[kEta][i] = i % 5 == 0 ? 0 : 0.5 * (1 + u(rng));  // eta: some failed
+      // An inverse moment near the identity (symmetric; diagonal first, as tensor.hpp).
+      for (int k = 0; k < NS; ++k)
+        inputs[kMoment + k][i] = k < D ? 1 + 0.2 * u(rng) : 0.2 * u(rng);
       // Q of the size of S rho^2, not symmetric.
-      for (int k = 12; k < 16; ++k)
-        inputs[k][i] = 1e5 * u(rng);
-      inputs[16][i] = 1 / inputs[5][i];
+      for (int k = 0; k < D * D; ++k)
+        inputs[kQ + k][i] = 1e5 * u(rng);
+      inputs[kInverseRho][i] = 1 / inputs[kRho][i];
     }
     auto mass = store.real(Field::mass);
     for (Index i = 0; i < n; ++i)
       mass[i] = 10 * (1 + 0.1 * u(rng));
   }
 
-  RatePairData<2> data() {
-    rates.assign(8, std::vector<Real>(store.size(), 0));
-    RatePairData<2> d;
-    for (int k = 0; k < 2; ++k) {
+  RatePairData<D> data() {
+    rates.assign(kRates, std::vector<Real>(store.size(), 0));
+    RatePairData<D> d;
+    for (int k = 0; k < D; ++k) {
       d.v[k] = inputs[k].data();
-      d.acceleration[k] = rates[1 + k].data();
+      d.acceleration[k] = rates[kAcceleration + k].data();
     }
-    for (int k = 0; k < 3; ++k)
-      d.specific_stress[k] = inputs[2 + k].data();
-    d.rho = inputs[5].data();
-    d.sound_speed = inputs[6].data();
-    d.volume = inputs[7].data();
-    d.eta = inputs[8].data();
-    for (int k = 0; k < 3; ++k)
-      d.inverse_moment[k] = inputs[9 + k].data();
-    for (int k = 0; k < 4; ++k)
-      d.corrected_stress[k] = inputs[12 + k].data();
-    d.inverse_density = inputs[16].data();
+    for (int k = 0; k < NS; ++k) {
+      d.specific_stress[k] = inputs[kS + k].data();
+      d.inverse_moment[k] = inputs[kMoment + k].data();
+    }
+    d.rho = inputs[kRho].data();
+    d.sound_speed = inputs[kC].data();
+    d.volume = inputs[kVolume].data();
+    d.eta = inputs[kEta].data();
+    for (int k = 0; k < D * D; ++k) {
+      d.corrected_stress[k] = inputs[kQ + k].data();
+      d.velocity_gradient[k] = rates[kGradient + k].data();
+    }
+    d.inverse_density = inputs[kInverseRho].data();
     d.mass = store.real(Field::mass).data();
     d.drho = rates[0].data();
-    for (int k = 0; k < 4; ++k)
-      d.velocity_gradient[k] = rates[3 + k].data();
-    d.denergy = rates[7].data();
+    d.denergy = rates[kEnergy].data();
     d.set_smoothing_length(kH);
     d.alpha = 1.5;  // unequal, so that swapping them shows
     d.beta = 0.7;
@@ -95,41 +108,42 @@ struct PairInputs {
   template <class Fn>
   std::size_t run(Fn&& fn, int threads) {
     omp_set_num_threads(threads);
-    const std::size_t pairs = for_each_pair(grid, PositionView<2>(store), 2 * kH, fn);
+    const std::size_t pairs = for_each_pair(grid, PositionView<D>(store), 2 * kH, fn);
     omp_set_num_threads(omp_get_num_procs());
     return pairs;
   }
 };
 
-template <class Terms>
+template <int D, class Terms>
 void check_lanes_against_pairs() {
-  PairInputs in;
-  const CubicSpline<2> kernel(kH);
-  const std::size_t pairs = in.run(RatePair<2, Terms>{in.data(), kernel}, 1);
+  using Inputs = PairInputs<D>;
+  Inputs in;
+  const CubicSpline<D> kernel(kH);
+  const std::size_t pairs = in.run(RatePair<D, Terms>{in.data(), kernel}, 1);
   const auto reference = in.rates;
-  const std::size_t lane_pairs = in.run(RatePairLanes<Terms>(in.data(), kernel), 1);
+  const std::size_t lane_pairs = in.run(RatePairLanes<D, Terms>(in.data(), kernel), 1);
   REQUIRE(lane_pairs == pairs);
   const auto lanes = in.rates;
-  for (std::size_t r = 0; r < lanes.size(); ++r) {
+  for (int r = 0; r < Inputs::kRates; ++r) {
     INFO("rate " << r);
     Real scale = 0;
     for (Real v : reference[r])
       scale = std::max(scale, std::abs(v));
-    if ((r == 7 && !Terms::energy) || (r == 0 && Terms::corrected)) {
+    if ((r == Inputs::kEnergy && !Terms::energy) || (r == 0 && Terms::corrected)) {
       REQUIRE(scale == 0);
       continue;
     }
     REQUIRE(scale > 0);
-    // The same ~10 terms a particle, rounded a little otherwise and summed in another order
-    // (i's in eight lanes, added across at the end): round-off of a few 1e-16 of the largest
-    // term; 1e-12 of the largest rate leaves room for sums that cancel, and a wrong term shows
-    // at 1e-3 or more (the stress and viscosity terms are of a size here).
+    // The same ~10 (2D) or ~40 (3D) terms a particle, rounded a little otherwise and summed
+    // in another order (i's in eight lanes, added across at the end): round-off of a few
+    // 1e-16 of the largest term; 1e-12 of the largest rate leaves room for sums that cancel,
+    // and a wrong term shows at 1e-3 or more (the stress and viscosity terms are of a size).
     for (std::size_t i = 0; i < lanes[r].size(); ++i)
       REQUIRE(std::abs(lanes[r][i] - reference[r][i]) <= 1e-12 * scale);
   }
   // The traversal is the same: the lanes' rounding does not depend on the thread count.
   for (int threads : {2, 3}) {
-    in.run(RatePairLanes<Terms>(in.data(), kernel), threads);
+    in.run(RatePairLanes<D, Terms>(in.data(), kernel), threads);
     REQUIRE(in.rates == lanes);
   }
 }
@@ -138,7 +152,8 @@ void check_lanes_against_pairs() {
 
 TEST_CASE("a particle's eight lane sums are added across the lanes, each to its own",
           "[physics][pairs]") {
-  using Lanes = RatePairLanes<PairTerms<true, false, false, Coupling::none, PairGradient::plain>>;
+  using Lanes =
+      RatePairLanes<2, PairTerms<true, false, false, Coupling::none, PairGradient::plain>>;
   Lanes::V s[8];
   for (int m = 0; m < 8; ++m)
     for (int lane = 0; lane < 8; ++lane)
@@ -148,50 +163,54 @@ TEST_CASE("a particle's eight lane sums are added across the lanes, each to its 
     REQUIRE(total[m] == 64 * m + 28.25);
 }
 
-TEST_CASE("pair terms in vector lanes equal the one-pair-at-a-time terms", "[physics][pairs]") {
+TEMPLATE_TEST_CASE_SIG("pair terms in vector lanes equal the one-pair-at-a-time terms",
+                       "[physics][pairs]", ((int D), D), 2, 3) {
   SECTION("viscosity") {
-    check_lanes_against_pairs<PairTerms<true, false, false, Coupling::none, PairGradient::plain>>();
+    check_lanes_against_pairs<D,
+                              PairTerms<true, false, false, Coupling::none, PairGradient::plain>>();
   }
   SECTION("no viscosity") {
     check_lanes_against_pairs<
-        PairTerms<false, false, false, Coupling::none, PairGradient::plain>>();
+        D, PairTerms<false, false, false, Coupling::none, PairGradient::plain>>();
   }
   SECTION("viscosity and energy") {
-    check_lanes_against_pairs<PairTerms<true, false, true, Coupling::none, PairGradient::plain>>();
+    check_lanes_against_pairs<D,
+                              PairTerms<true, false, true, Coupling::none, PairGradient::plain>>();
   }
   SECTION("energy") {
-    check_lanes_against_pairs<PairTerms<false, false, true, Coupling::none, PairGradient::plain>>();
+    check_lanes_against_pairs<D,
+                              PairTerms<false, false, true, Coupling::none, PairGradient::plain>>();
   }
   SECTION("pairwise coupling") {
     check_lanes_against_pairs<
-        PairTerms<true, false, true, Coupling::pairwise, PairGradient::plain>>();
+        D, PairTerms<true, false, true, Coupling::pairwise, PairGradient::plain>>();
   }
   SECTION("gradient correction") {
     check_lanes_against_pairs<
-        PairTerms<true, false, true, Coupling::none, PairGradient::mean_corrected>>();
+        D, PairTerms<true, false, true, Coupling::none, PairGradient::mean_corrected>>();
   }
   SECTION("corrected formulation") {
     check_lanes_against_pairs<
-        PairTerms<true, false, true, Coupling::none, PairGradient::corrected>>();
+        D, PairTerms<true, false, true, Coupling::none, PairGradient::corrected>>();
   }
   SECTION("corrected formulation, pairwise coupling") {
     check_lanes_against_pairs<
-        PairTerms<true, false, true, Coupling::pairwise, PairGradient::corrected>>();
+        D, PairTerms<true, false, true, Coupling::pairwise, PairGradient::corrected>>();
   }
   SECTION("all the lanes take") {
     check_lanes_against_pairs<
-        PairTerms<true, false, true, Coupling::pairwise, PairGradient::mean_corrected>>();
+        D, PairTerms<true, false, true, Coupling::pairwise, PairGradient::mean_corrected>>();
   }
 }
 
 TEST_CASE("the gradient correction's moments in vector lanes equal MomentPair's",
           "[physics][pairs]") {
-  PairInputs in;
+  PairInputs<2> in;
   const CubicSpline<2> kernel(kH);
   const Index n = in.store.size();
   std::vector<std::vector<Real>> pairs(3, std::vector<Real>(n, 0)), lanes = pairs;
   const auto moment_pass = [&](std::vector<std::vector<Real>>& out) {
-    MomentPair<2> m{{}, in.inputs[7].data(), kernel};
+    MomentPair<2> m{{}, in.inputs[PairInputs<2>::kVolume].data(), kernel};
     for (int k = 0; k < 3; ++k)
       m.moment[k] = out[k].data();
     return m;

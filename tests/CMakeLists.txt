@@ -20,6 +20,7 @@ add_executable(iksph_unit_tests
   unit/physics/test_rate_pair_brute_force.cpp
   unit/scene/test_scene_parser.cpp
   unit/scene/test_scene_warnings.cpp
+  unit/scene/test_shared_lattice.cpp
   unit/failure/test_failure_criterion.cpp
   unit/failure/test_coupling.cpp
   unit/excavation/test_killing.cpp

@@ -14,6 +14,7 @@
 #include "engine/materials/model_registry.hpp"
 #include "engine/modules/registry.hpp"
 #include "engine/scene/module_values.hpp"
+#include "engine/sim/lattice.hpp"
 #include "engine/sim/parameters.hpp"
 
 namespace iksph {
@@ -122,6 +123,7 @@ struct Scene {
   int dimension = 2;
   double spacing = 0;  // dx, m
   double smoothing_ratio = 1.3;
+  Lattice lattice = Lattice::bodies;
   SceneBox domain;
   EffectSet effects;
   std::vector<Material> materials;

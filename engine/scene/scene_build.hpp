@@ -42,7 +42,7 @@ ParticleStore<D> build_particles(const Scene& scene) {
     const Index first = store.size();
     const Material& m = scene.materials[b.material_index];
     fill_box(store, to_box<D>(b.box), scene.spacing,
-             FillSpec<D>{b.material_index, b.role, m.density});
+             FillSpec<D>{b.material_index, b.role, m.density}, scene.lattice);
     Index axes = 0;
     for (int a : b.fixed_axes)
       axes |= Index{1} << a;
@@ -128,7 +128,8 @@ void apply_initial_stress(ParticleStore<D>& store, const Scene& scene) {
   Index first = 0;
   for (const auto& b : expanded_bodies(scene)) {
     const Material& m = materials[b.material_index];
-    const Index count = static_cast<Index>(lattice_counts(to_box<D>(b.box), scene.spacing).prod());
+    const Index count = static_cast<Index>(
+        lattice_sites(to_box<D>(b.box), scene.spacing, scene.lattice).count.prod());
     for (Index i = first; i < first + count; ++i) {
       const Real height = store.position_of(i)[D - 1];
       Real tau[ND];

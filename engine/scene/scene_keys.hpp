@@ -79,6 +79,14 @@ inline constexpr KeySpec kSceneKeys[] = {
      .lower = above(1),
      .upper = below(3)},
     {.table = "scene",
+     .name = "lattice",
+     .kind = KeyKind::choice,
+     .fallback = "\"bodies\"",
+     .help = "`bodies`: each body's particles on its own lattice from its box's lower corner (the "
+             "source's); `shared`: every body on one lattice anchored at the origin, so that "
+             "bodies whose sides are not multiples of dx meet without a seam",
+     .choices = "bodies, shared"},
+    {.table = "scene",
      .name = "domain",
      .kind = KeyKind::box,
      .unit = "m",

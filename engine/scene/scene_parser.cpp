@@ -38,6 +38,12 @@ bool inside(const SceneBox& inner, const SceneBox& outer) {
   return true;
 }
 
+bool holds_shared_site(const SceneBox& box, double dx) {
+  for (std::size_t d = 0; d < box.lower.size(); ++d)
+    if (first_shared_site(box.upper[d], dx) <= first_shared_site(box.lower[d], dx)) return false;
+  return true;
+}
+
 bool overlap(const SceneBox& a, const SceneBox& b, double tolerance) {
   for (std::size_t d = 0; d < a.lower.size(); ++d)
     if (a.upper[d] <= b.lower[d] + tolerance || b.upper[d] <= a.lower[d] + tolerance) return false;
@@ -355,6 +361,8 @@ void read_meta(const TomlReader& meta, Scene& scene) {
   scene.dimension = static_cast<int>(meta.integer(key(kSceneKeys, "dimension")));
   scene.spacing = meta.number(key(kSceneKeys, "spacing"));
   scene.smoothing_ratio = meta.number(key(kSceneKeys, "smoothing_ratio"));
+  scene.lattice =
+      meta.string(key(kSceneKeys, "lattice")) == "shared" ? Lattice::shared : Lattice::bodies;
   if (scene.dimension != 2 && scene.dimension != 3) return;  // the rest depends on it
   scene.domain = read_box(meta, key(kSceneKeys, "domain"), scene.dimension);
   for (const auto& name : meta.strings(key(kSceneKeys, "effects"))) {
@@ -451,6 +459,11 @@ void read_bodies(const TomlReader& root, Scene& scene) {
       table_of.push_back(k);
     }
   }
+  if (scene.lattice == Lattice::shared)
+    for (std::size_t a = 0; a < filled.size(); ++a)
+      if (!holds_shared_site(filled[a].box, scene.spacing))
+        tables[table_of[a]].fail(
+            "box", "'" + filled[a].name + "' holds no site of the shared lattice (scene.lattice)");
   for (std::size_t a = 0; a < filled.size(); ++a)
     for (std::size_t b = 0; b < a; ++b)
       if (overlap(filled[a].box, filled[b].box, 1e-9 * scene.spacing))

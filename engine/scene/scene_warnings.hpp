@@ -7,6 +7,9 @@
 //     truncated and the boundary leaks;
 //   - a surround that holds its fixed layers' stress with fewer of them than the support
 //     needs: the held state's truncated sums push the stress layers outwards;
+//   - a box whose sides are not whole multiples of dx under the per-body lattice: the
+//     particles of the bodies beside it sit closer or further apart than dx (the pit at
+//     dx = 0.35 m stops with two particles overlapping at such a seam);
 //   - the corrected formulation with a surround whose fixed layers are thinner than the
 //     support or not held: the stress layers' truncated moments scale their stress into the
 //     plate (the crack plate's far field: 16.5 % of P off with the source's one layer, 3.6 %
@@ -25,9 +28,9 @@ namespace iksph {
 
 namespace detail {
 
-inline std::string format_number(double v) {
+inline std::string format_number(double v, int digits = 3) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.3g", v);
+  std::snprintf(text, sizeof text, "%.*g", digits, v);
   return text;
 }
 
@@ -44,6 +47,18 @@ inline std::vector<std::string> fragile_setup_warnings(const Scene& scene) {
                   "particles overlapping; below 1.2 the sums have few neighbours)");
   const std::string reach = "the kernel's support 2h = " + format_number(support) + " m";
   for (const auto& b : scene.bodies) {
+    if (scene.lattice == Lattice::bodies)
+      for (std::size_t d = 0; d < b.box.lower.size(); ++d) {
+        const double cells = (b.box.upper[d] - b.box.lower[d]) / dx;
+        if (std::abs(cells - std::round(cells)) <= 1e-6) continue;
+        out.push_back("body '" + b.name + "': " + format_number(cells, 5) + " dx along " +
+                      "xyz"[d] + ", not a whole number: its particles end " +
+                      format_number(std::abs(cells - std::round(cells)), 2) +
+                      " dx off its box, and those of the bodies beside it sit closer or "
+                      "further apart than dx (scene.lattice = \"shared\" lays every body on "
+                      "one lattice)");
+        break;  // one warning a body
+      }
     const bool boundary = b.role == Role::fixed || !b.fixed_axes.empty();
     if (boundary) {
       double thinnest = b.box.upper[0] - b.box.lower[0];

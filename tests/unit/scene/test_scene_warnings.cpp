@@ -112,3 +112,16 @@ TEST_CASE("check warns of the corrected formulation with thin or free fixed surr
   CHECK(with("stress_layers = 5, fixed_layers = 1").size() == 1);
   CHECK(with("stress_layers = 5, fixed_layers = 3, hold_fixed = true").empty());
 }
+
+TEST_CASE("check warns of a box that is not a whole number of dx under the per-body lattice",
+          "[unit][scene]") {
+  std::string text = scene_text(1.3, 3, 5);
+  const std::string old = "upper = [1.0, 1.0]";
+  text.replace(text.find(old), old.size(), "upper = [1.05, 1.0]");
+  const auto warnings = fragile_setup_warnings(parse_scene_text(text, "w.toml"));
+  CHECK(warnings.size() == 1);
+  CHECK(any_mentions(warnings, "body 'block': 10.5 dx along x, not a whole number"));
+  // One lattice for every body: no seam, no warning.
+  text.replace(text.find("[scene]\n"), 8, "[scene]\nlattice = \"shared\"\n");
+  CHECK(fragile_setup_warnings(parse_scene_text(text, "w.toml")).empty());
+}

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The collapse of a column of aluminium bars (cases/column_collapse.toml, mohr_coulomb,
 phi = 19.8 deg, c = 0) against measured deposits.
-usage: check_column_collapse.py RUN_DIR A DX
+usage: check_column_collapse.py RUN_DIR A DX [--toe]
 
 References, with a = h0 / d0 (d0 = 0.2 m, the column against the wall on the left):
 - a = 0.5, Bui, Fukagawa, Sako & Ohno (2008), Int. J. Numer. Anal. Meth. Geomech. 32:1537,
@@ -32,9 +32,13 @@ Checks, with their tolerances:
   0.774 against 0.689 at dx = 5 mm; 0.738 and 0.719 at 2.5 and 1.67 mm): the thin tail of the
   deposit, one or two bars thick beyond x = 0.36 m, is the last to be resolved.
 The run-out (where the deposit ends: the first empty dx-wide column from the wall out, so
-that a few particles thrown ahead do not count) is printed, not checked: it is shorter than
-the experiments' (0.33 m against 0.42-0.44 m at a = 0.5, 1.73 d0 against the fit's 3.25 d0 at
-a = 1, at dx = 5 mm) and grows as dx falls; cases/README.md has the figures.
+that a few particles thrown ahead do not count) is printed, and with --toe (a = 0.5) checked
+against the experiment's toe, 0.42-0.44 m as read off the figure: within that band widened by
+the reading (1 mm) and dx / 2 each side. It is resolved only at fine spacings, because the
+experiment's front is one to three bars (1-5 mm) thick: 0.33 / 0.36 / 0.38 / 0.398 / 0.422 /
+0.436 m at dx = 5 / 2.5 / 1.67 / 1.25 / 0.83 / 0.625 mm (cases/README.md; still growing), so
+the default test at 5 mm prints it and the long one (test_column_collapse_fine.sh, dx = 0.83
+mm) checks it.
 """
 import csv
 import math
@@ -50,7 +54,9 @@ from iksph_results import last_frame, read_frame  # noqa: E402
 D0 = 0.2
 EXPERIMENT_SURFACE = [(0.04, 0.096), (0.10, 0.077), (0.20, 0.048), (0.30, 0.021)]
 EXPERIMENT_CENTROID_RATIO = 0.0344 / 0.05
+EXPERIMENT_TOE = (0.42, 0.44)  # m, a = 0.5
 SURFACE_TOLERANCE = 0.0075  # m
+READING = 0.001  # m: one reading off the experiment's figure
 
 
 def surface_at(x, y, where, dx):
@@ -66,7 +72,7 @@ def energy_excess(run_dir):
     return max(total) - total[0], total[0] - min(total)
 
 
-def main(run_dir, a, dx):
+def main(run_dir, a, dx, check_toe=False):
     h0 = a * D0
     start, start_arrays = read_frame(run_dir, "frames/frame_000000.vtu")
     points, arrays = last_frame(run_dir)
@@ -95,8 +101,13 @@ def main(run_dir, a, dx):
     occupied = np.bincount(np.floor(np.maximum(x, 0) / dx).astype(int))
     reach = (int(np.argmax(occupied == 0)) if (occupied == 0).any() else len(occupied)) * dx
     fit = 3.25 * a ** 0.96 if a <= 1.5 else 3.80 * a ** 0.73
-    print(f"run-out (d - d0) / d0 = {(reach - D0) / D0:.2f} (toe at {reach:.3f} m), not checked"
-          + (f"; their fit {fit:.2f}" if a >= 0.65 else ""))
+    print(f"run-out (d - d0) / d0 = {(reach - D0) / D0:.2f} (toe at {reach:.4f} m)"
+          + ("" if check_toe else ", not checked") + (f"; their fit {fit:.2f}" if a >= 0.65 else ""))
+    if check_toe:
+        low, high = (EXPERIMENT_TOE[0] - READING - dx / 2, EXPERIMENT_TOE[1] + READING + dx / 2)
+        if not low <= reach <= high:
+            failures.append(f"toe at {reach:.4f} m, the experiment's {EXPERIMENT_TOE[0]}-"
+                            f"{EXPERIMENT_TOE[1]} m (within {low:.4f}-{high:.4f})")
 
     if a == 0.5:
         for where, measured in EXPERIMENT_SURFACE:
@@ -118,4 +129,8 @@ def main(run_dir, a, dx):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1], float(sys.argv[2]), float(sys.argv[3])))
+    if len(sys.argv) not in (4, 5) or (len(sys.argv) == 5 and sys.argv[4] != "--toe"):
+        sys.exit(__doc__)
+    if len(sys.argv) == 5 and float(sys.argv[2]) != 0.5:
+        sys.exit("--toe: the experiment's toe is for a = 0.5")
+    sys.exit(main(sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), len(sys.argv) == 5))

@@ -8,6 +8,8 @@ Four runs at each spacing, E_R/E_F = 10:
   that the soil comes to rest (the balance 3.27 s, each part 4 s, damped; the kinetic energy
   and largest speed at each end are printed). Compared with pit_displacements.py's points
   (cases/reference/pit/displacements.csv).
+  `elastic_corrected` and `elastic_h1.2` are the same with `physics.formulation =
+  "corrected"` and with h/dx = 1.2.
 - `mark`: the scene as it is (the source's formulation, failure mark, viscosity), its stages
   ended at the times its step counts give at 0.5 m (3.27 s, then 1.31 s a part), so that
   every spacing sees the same excavation in time. Failed area = count x dx^2 per stage and
@@ -31,6 +33,7 @@ at 1.0 m one. At dx = 1.0 m the side rollers and the base are made 3 m thick (th
 1.5 m is 1.5 dx, thinner than the support), with the domain grown to hold them.
 
 usage: pit_resolution.py OUT [--spacings 1.0,0.5,0.35] [--runs elastic,mark,mark_ramp,plastic]
+       (a run KIND:DX+DX takes that kind at those spacings only, e.g. elastic_corrected:0.5)
                          [--binary build/release/apps/iksph] [--threads 1]
 Writes OUT/pit_resolution_displacements.csv, OUT/pit_resolution_KIND.csv for the others,
 OUT/pit_resolution.png and the runs in OUT/KIND_DX; a run already in OUT (its summary.json)
@@ -75,6 +78,12 @@ def coarse_boundaries(spacing):
             "--set", f"bodies.9.box={{lower=[{-t},{-t}],upper=[{180 + t},0.0]}}"]
 
 
+# The elastic pit's variants beside the plain one (the formulation and h/dx as dimensions).
+ELASTIC_VARIANTS = {"elastic": [],
+                    "elastic_corrected": ["--set", 'physics.formulation="corrected"'],
+                    "elastic_h1.2": ["--set", "scene.smoothing_ratio=1.2"]}
+
+
 def run(binary, kind, spacing, out, threads):
     if os.path.exists(os.path.join(out, "summary.json")):
         return
@@ -84,12 +93,13 @@ def run(binary, kind, spacing, out, threads):
               "--set", f"scene.spacing={spacing}", "--set", f"walls.stiffness_ratio={RATIO}",
               "--set", 'scene.lattice="shared"']
     common += coarse_boundaries(spacing)
-    if kind == "elastic":
+    if kind.startswith("elastic"):
         extra = ["--set", "materials.0.cohesion=1e12",
                  "--set", "materials.0.tensile_strength=1e12",
                  "--set", 'scene.effects=["gravity","viscosity","damping","failure",'
                           '"excavation","hourglass"]',
                  "--set", stages(REST_PART_TIME)]
+        extra += ELASTIC_VARIANTS[kind]
     else:
         extra = ["--set", stages(SOURCE_PART_TIME)]
     if kind == "mark_ramp":
@@ -230,7 +240,8 @@ def figure(out_dir):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    errors = displacement_errors(read_rows(os.path.join(out_dir, "pit_resolution_displacements.csv")))
+    errors = displacement_errors([r for r in read_rows(
+        os.path.join(out_dir, "pit_resolution_displacements.csv")) if r.get("run", "elastic") == "elastic"])
     zones = [("mark", "failed_area_m2", "failure mark: failed area (m$^2$)"),
              ("mark_ramp", "failed_area_m2", "failure mark, ramp release: failed area (m$^2$)"),
              ("plastic", "plastic_zone_area_m2", "mohr_coulomb: plastic zone, strain > 0.5 % (m$^2$)"),
@@ -278,6 +289,78 @@ def figure(out_dir):
                  "with a numerical fault; its last good state)", fontsize=11)
     fig.tight_layout()
     fig.savefig(os.path.join(out_dir, "pit_resolution.png"), dpi=100)
+    plt.close(fig)
+
+
+def worst_errors(rows):
+    """{(run, dx): the largest |error| over the tracked points and the four parts}."""
+    out = {}
+    for run in {r.get("run", "elastic") for r in rows}:
+        mine = [r for r in rows if r.get("run", "elastic") == run]
+        for label, stages in displacement_errors(mine).items():
+            for points in stages.values():
+                for dx, e in points:
+                    out[(run, dx)] = max(out.get((run, dx), 0.0), abs(e))
+    return out
+
+
+def front(points):
+    """The points (cost, error, ...) no other point beats in both."""
+    return [p for p in points
+            if not any(q[0] <= p[0] and q[1] <= p[1] and q[:2] != p[:2] for q in points)]
+
+
+def pareto(out_dir):
+    """pit_resolution_pareto.png: each setting's error against its wall time, the front
+    marked. Left: the elastic displacements' largest error against the FE; right: the
+    plastic zone's change against the finest run after parts 2-4."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    panels = []
+    errors = worst_errors(read_rows(os.path.join(out_dir, "pit_resolution_displacements.csv")))
+    names = {"elastic": "paper", "elastic_corrected": "corrected", "elastic_h1.2": "paper, h/dx 1.2"}
+    elastic = [(summary(os.path.join(out_dir, f"{run}_{dx:g}"))["wall_seconds"], 100 * e,
+                f"{names.get(run, run)}, dx {dx:g}") for (run, dx), e in errors.items()]
+    if elastic:
+        panels.append(("elastic pit at rest: largest displacement error against the FE (%)",
+                       elastic))
+    plastic = read_rows(os.path.join(out_dir, "pit_resolution_plastic.csv"))
+    if plastic:
+        finest = min(float(r["spacing_m"]) for r in plastic)
+        ref = {r["stage"]: float(r["plastic_zone_area_m2"]) for r in plastic
+               if float(r["spacing_m"]) == finest}
+        points = []
+        for dx in sorted({float(r["spacing_m"]) for r in plastic} - {finest}):
+            change = max(abs(float(r["plastic_zone_area_m2"]) / ref[r["stage"]] - 1)
+                         for r in plastic if float(r["spacing_m"]) == dx and
+                         r["stage"] != "excavate part 1" and r["stage"] in ref)
+            cost = summary(os.path.join(out_dir, f"plastic_{dx:g}"))["wall_seconds"]
+            points.append((cost, 100 * change, f"dx {dx:g}"))
+        panels.append((f"plastic pit: plastic zone's largest change against dx {finest:g} m (%)",
+                       points))
+    if not panels:
+        return
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 4.5), squeeze=False)
+    for ax, (title, points) in zip(axes[0], panels):
+        on_front = front(points)
+        for cost, error, label in points:
+            marker = "o" if (cost, error, label) in on_front else "s"
+            ax.plot(cost, error, marker, ms=7, color="C0" if marker == "o" else "0.6")
+            ax.annotate(label, (cost, error), textcoords="offset points", xytext=(6, 4),
+                        fontsize=8)
+        line = sorted(on_front)
+        ax.plot([p[0] for p in line], [p[1] for p in line], "-", color="C0", lw=1,
+                label="the front (no setting is both cheaper and closer)")
+        ax.set_xscale("log")
+        ax.set_xlabel("wall time, one thread (s)")
+        ax.set_title(title, fontsize=9)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8)
+    fig.suptitle("pit_walls, E_R/E_F = 10: what each setting costs and how close it comes",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "pit_resolution_pareto.png"), dpi=100)
     plt.close(fig)
 
 
@@ -338,19 +421,21 @@ def main(argv):
     parser.add_argument("--threads", default="1")
     args = parser.parse_args(argv)
     spacings = [float(s) for s in args.spacings.split(",")]
-    kinds = args.runs.split(",")
+    # KIND or KIND:DX+DX..., the latter at those spacings only
+    kinds = [(item.split(":")[0], [float(v) for v in item.split(":")[1].split("+")]
+              if ":" in item else spacings) for item in args.runs.split(",")]
     os.makedirs(args.out, exist_ok=True)
     displacements, zones = [], {}
-    for kind in kinds:
-        for spacing in spacings:
+    for kind, kind_spacings in kinds:
+        for spacing in kind_spacings:
             run_dir = os.path.join(args.out, f"{kind}_{spacing:g}")
             run(args.binary, kind, spacing, run_dir, args.threads)
             s = summary(run_dir)
             print(f"{kind} dx = {spacing:g} m: {s['particles']} particles, {s['steps']} steps, "
                   f"{s['wall_seconds']:.0f} s on {s['threads']} thread(s), {s['status']}",
                   flush=True)
-            if kind == "elastic":
-                displacements += displacement_rows(run_dir, spacing)
+            if kind.startswith("elastic"):
+                displacements += [dict(r, run=kind) for r in displacement_rows(run_dir, spacing)]
             else:
                 zones.setdefault(kind, []).extend(failed_rows(run_dir, spacing))
     if displacements:
@@ -360,6 +445,7 @@ def main(argv):
         for r in rows:
             print(", ".join(f"{k} {v}" for k, v in r.items()))
     figure(args.out)
+    pareto(args.out)
     for kind in zones:
         zone_maps(args.out, kind, spacings)
     return 0

@@ -106,8 +106,13 @@ def run(binary, kind, spacing, out, threads):
         for k in range(len(PARTS)):
             extra += ["--set", f'excavation.{k}.release="ramp"',
                       "--set", f"excavation.{k}.release_time=0.8"]
-    # A numerical fault (exit 3) still leaves its summary, history and last good frame.
-    code = subprocess.run(common + extra).returncode
+    run_iksph(common + extra, out)
+
+
+def run_iksph(command, out):
+    """Runs iksph; a numerical fault (exit 3) is a result, since it still leaves its summary,
+    history and last good frame in `out`."""
+    code = subprocess.run(command).returncode
     if code not in (0, 3):
         raise SystemExit(f"{out}: iksph exited with {code}")
 

@@ -19,7 +19,6 @@ Writes OUT/pit_schedule.csv; a run already in OUT (its summary.json) is not run 
 """
 import argparse
 import os
-import subprocess
 import sys
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -54,10 +53,7 @@ def run(binary, schedule, out, threads):
         for part in pr.PARTS:
             command += ["--set", f'excavation.{pr.PARTS.index(part)}.release="ramp"',
                         "--set", f"excavation.{pr.PARTS.index(part)}.release_time=0.8"]
-    # A numerical fault (exit 3) still leaves its summary, history and last good frame.
-    code = subprocess.run(command).returncode
-    if code not in (0, 3):
-        raise SystemExit(f"{out}: iksph exited with {code}")
+    pr.run_iksph(command, out)
 
 
 def displacement_values(run_dir):

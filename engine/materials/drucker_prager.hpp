@@ -82,8 +82,10 @@ class DruckerPrager {
     }
     const Real radius = std::sqrt(j2);
     // A returned state recomputes to within a few ulp of the surface; it must not be scaled
-    // again by 1 - 1e-16 (the return is idempotent).
-    if (radius <= capacity + Real(1e-12) * radius) return;
+    // again by 1 - 1e-16 (the return is idempotent). 1e-12 in double, 1e-4 in float, as
+    // mohr_coulomb's.
+    constexpr Real kRoundOff = sizeof(Real) == sizeof(double) ? Real(1e-12) : Real(1e-4);
+    if (radius <= capacity + kRoundOff * radius) return;
     // Beyond the apex the mean stress went to it above: no dilatant return from there.
     if (alpha_psi_ > 0 && capacity > 0) capacity = dilate(s, i, p, radius, capacity);
     const Real scale = capacity / radius;

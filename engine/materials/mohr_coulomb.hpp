@@ -53,19 +53,22 @@ inline constexpr KeySpec kMohrCoulombKeys[] = {
      .default_note = "none (the Mohr-Coulomb surface alone, apex at c cot phi)"},
 };
 
-// The return in principal space, apart from the particles: what the element tests check.
-class MohrCoulombReturn {
+// The return in principal space, apart from the particles: what the element tests check. A
+// template of its scalar so that the tests check the float build's return too.
+template <class Scalar>
+class BasicMohrCoulombReturn {
  public:
-  using Vec3 = Eigen::Matrix<Real, 3, 1>;
-  static constexpr Real kNoCutOff = std::numeric_limits<Real>::infinity();
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Mat3 = Eigen::Matrix<Scalar, 3, 3>;
+  static constexpr Scalar kNoCutOff = std::numeric_limits<Scalar>::infinity();
 
-  MohrCoulombReturn(Real cohesion, Real friction_deg, Real dilatancy_deg, Real tensile_strength,
-                    Real bulk, Real shear) {
-    const Real sin_phi = std::sin(friction_deg * std::numbers::pi / 180);
-    const Real sin_psi = std::sin(dilatancy_deg * std::numbers::pi / 180);
-    const Real cos_phi = std::sqrt(1 - sin_phi * sin_phi);
+  BasicMohrCoulombReturn(Scalar cohesion, Scalar friction_deg, Scalar dilatancy_deg,
+                         Scalar tensile_strength, Scalar bulk, Scalar shear) {
+    const Scalar sin_phi = std::sin(friction_deg * std::numbers::pi / 180);
+    const Scalar sin_psi = std::sin(dilatancy_deg * std::numbers::pi / 180);
+    const Scalar cos_phi = std::sqrt(1 - sin_phi * sin_phi);
     k_ = (1 + sin_phi) / (1 - sin_phi);
-    const Real m = (1 + sin_psi) / (1 - sin_psi);
+    const Scalar m = (1 + sin_psi) / (1 - sin_psi);
     sigma_c_ = 2 * cohesion * cos_phi / (1 - sin_phi);
     planes_[0] = {Vec3(k_, 0, -1), Vec3(m, 0, -1), sigma_c_};  // the sextant's plane
     planes_[1] = {Vec3(0, k_, -1), Vec3(0, m, -1), sigma_c_};  // beyond sigma_1 = sigma_2
@@ -78,27 +81,27 @@ class MohrCoulombReturn {
         planes_[3 + a] = {Vec3::Unit(a), Vec3::Unit(a), tensile_strength};
       count_ = 6;
     }
-    const Real lame = bulk - Real(2) / 3 * shear;
+    const Scalar lame = bulk - Scalar(2) / 3 * shear;
     stiffness_ = lame * Mat3::Ones() + 2 * shear * Mat3::Identity();
     compliance_ = stiffness_.inverse();
     strength_scale_ = std::max({sigma_c_, tensile_strength < kNoCutOff ? tensile_strength : 0,
-                                std::numeric_limits<Real>::min()});
+                                std::numeric_limits<Scalar>::min()});
     prepare_active_sets();
   }
 
-  Real k() const { return k_; }
+  Scalar k() const { return k_; }
   // The hydrostatic corner of the admissible region: c cot phi, or sigma_t below it; none
   // (infinite) for phi = 0 without a cut-off.
-  Real apex() const { return apex_; }
-  Real sigma_c() const { return sigma_c_; }
+  Scalar apex() const { return apex_; }
+  Scalar sigma_c() const { return sigma_c_; }
   int plane_count() const { return count_; }
   // n . sigma - limit of plane j: positive outside.
-  Real violation(int j, const Vec3& sigma) const {
+  Scalar violation(int j, const Vec3& sigma) const {
     return planes_[j].normal.dot(sigma) - planes_[j].limit;
   }
   // The largest violation over the planes, relative to the stress's and strength's size.
-  Real worst_violation(const Vec3& sigma) const {
-    Real worst = -std::numeric_limits<Real>::infinity();
+  Scalar worst_violation(const Vec3& sigma) const {
+    Scalar worst = -std::numeric_limits<Scalar>::infinity();
     for (int j = 0; j < count_; ++j)
       worst = std::max(worst, violation(j, sigma));
     return worst / scale_of(sigma);
@@ -115,15 +118,15 @@ class MohrCoulombReturn {
   // unchanged (a returned state recomputes to a few ulp of its surface and is not returned
   // again). Sorted, only the sextant's plane and sigma_1's cut-off can be the worst.
   bool inside(const Vec3& sorted) const {
-    const Real tolerance = kInsideTolerance * scale_of(sorted);
+    const Scalar tolerance = kInsideTolerance * scale_of(sorted);
     return violation(0, sorted) <= tolerance && (count_ == 3 || violation(3, sorted) <= tolerance);
   }
 
   // Returns sorted principal stresses (sigma_1 >= sigma_2 >= sigma_3) to the surface in place.
   Outcome apply(Vec3& sigma) const {
-    const Real scale = scale_of(sigma);
+    const Scalar scale = scale_of(sigma);
     if (inside(sigma)) return {};
-    std::array<Real, 6> violations{};
+    std::array<Scalar, 6> violations{};
     for (int j = 0; j < count_; ++j)
       violations[j] = violation(j, sigma);
     for (int k = 0; k < set_count_; ++k)
@@ -146,7 +149,7 @@ class MohrCoulombReturn {
  private:
   struct Plane {
     Vec3 normal, flow;
-    Real limit = 0;
+    Scalar limit = 0;
   };
   // A set of planes taken as active, with the inverse of its matrix a_i . D b_j (a property of
   // the material, worked out once).
@@ -155,37 +158,46 @@ class MohrCoulombReturn {
     std::array<int, 3> plane{};
     Mat3 inverse = Mat3::Zero();
   };
-  static constexpr Real kInsideTolerance = 1e-12;  // of the stress's size: round-off
-  static constexpr Real kAcceptTolerance = 1e-11;  // the other planes after a return
+  // Round-off, of the stress's size: in double about 4500 and 45,000 ulp. In float (the
+  // release-float build) a return lands some 1e-5 of the trial stress off its planes (the
+  // solve's terms are several times the stress), so there 1e-4 and 1e-3: a return refused for
+  // round-off would fall through to another set or to the apex.
+  static constexpr bool kDouble = sizeof(Scalar) == sizeof(double);
+  static constexpr Scalar kInsideTolerance = kDouble ? Scalar(1e-12) : Scalar(1e-4);
+  static constexpr Scalar kAcceptTolerance = kDouble ? Scalar(1e-11) : Scalar(1e-3);
 
   // The sets a return may end on, one plane first, then two, then three; the singular ones
-  // (the three Mohr-Coulomb planes at phi = 0) left out.
+  // (the three Mohr-Coulomb planes at phi = 0) left out. Solved in double whatever the
+  // scalar: padded with the identity, a(r, c) of some 1e7 Pa leaves float's rank test (its
+  // threshold eps x the largest pivot) calling the padding's 1 zero, and no set invertible.
   void prepare_active_sets() {
+    const Eigen::Matrix3d stiffness = stiffness_.template cast<double>();
     for (int size = 1; size <= 3; ++size)
       for (int mask = 1; mask < (1 << count_); ++mask) {
         if (std::popcount(static_cast<unsigned>(mask)) != size || !meaningful(mask)) continue;
         ActiveSet set{mask, size};
         for (int j = 0, n = 0; j < count_; ++j)
           if (mask & (1 << j)) set.plane[n++] = j;
-        Mat3 a = Mat3::Identity();
+        Eigen::Matrix3d a = Eigen::Matrix3d::Identity();
         for (int r = 0; r < size; ++r)
           for (int c = 0; c < size; ++c)
-            a(r, c) = planes_[set.plane[r]].normal.dot(stiffness_ * planes_[set.plane[c]].flow);
-        const Eigen::FullPivLU<Mat3> lu(a);
+            a(r, c) = planes_[set.plane[r]].normal.template cast<double>().dot(
+                stiffness * planes_[set.plane[c]].flow.template cast<double>());
+        const Eigen::FullPivLU<Eigen::Matrix3d> lu(a);
         if (!lu.isInvertible()) continue;
-        set.inverse = lu.inverse();
+        set.inverse = lu.inverse().template cast<Scalar>();
         sets_[set_count_++] = set;
       }
   }
 
-  Real scale_of(const Vec3& sigma) const {
+  Scalar scale_of(const Vec3& sigma) const {
     return std::max(sigma.cwiseAbs().maxCoeff(), strength_scale_);
   }
 
   // The planes of `set` all active: sigma = trial - D sum dlambda_j b_j with n_i . sigma =
   // limit_i. Accepted when every dlambda_j >= 0 and no plane is violated.
   bool try_active_set(const ActiveSet& set, const Vec3& trial,
-                      const std::array<Real, 6>& violations, Real scale, Vec3& returned) const {
+                      const std::array<Scalar, 6>& violations, Scalar scale, Vec3& returned) const {
     Vec3 rhs = Vec3::Zero();
     for (int r = 0; r < set.size; ++r)
       rhs[r] = violations[set.plane[r]];
@@ -200,7 +212,7 @@ class MohrCoulombReturn {
       if (!(set.mask & (1 << j)) && violation(j, returned) > kAcceptTolerance * scale) return false;
     // Still sorted: the planes beyond the edges stand for the sextant's order only together
     // with the plane they meet, and a set of them alone can land in another sextant.
-    const Real order_tolerance = kAcceptTolerance * scale;
+    const Scalar order_tolerance = kAcceptTolerance * scale;
     return returned[0] >= returned[1] - order_tolerance &&
            returned[1] >= returned[2] - order_tolerance;
   }
@@ -219,9 +231,11 @@ class MohrCoulombReturn {
   int count_ = 3;
   std::array<ActiveSet, 41> sets_{};  // at most C(6,1) + C(6,2) + C(6,3) sets
   int set_count_ = 0;
-  Real k_ = 1, sigma_c_ = 0, strength_scale_ = 0, apex_ = kNoCutOff;
+  Scalar k_ = 1, sigma_c_ = 0, strength_scale_ = 0, apex_ = kNoCutOff;
   Mat3 stiffness_, compliance_;
 };
+
+using MohrCoulombReturn = BasicMohrCoulombReturn<Real>;
 
 class MohrCoulomb {
  public:

@@ -415,6 +415,50 @@ TEST_CASE("mohr_coulomb: the principal return lands on the surface, by the flow 
       }
 }
 
+TEST_CASE("mohr_coulomb in float: the return lands where double's does",
+          "[materials][plasticity]") {
+  // The release-float build computes the return in float (perf/accuracy_cost's float pit).
+  // Its round-off is some 1e-7 of the trial stress, and a return refused for it fell through
+  // to another set or to the apex. Each float return must take the double's branch (plastic or
+  // not, the apex or not) and land within 1e-5 of the stresses' size of the double's (80 ulp
+  // of float; the return rounds at a few), on its surface and idempotent.
+  constexpr double c = 10e3, K = 2e7, G = 1.2e7;
+  const double none = BasicMohrCoulombReturn<double>::kNoCutOff;
+  for (const double phi : {0.0, 20.0, 40.0})
+    for (const double psi : {0.0, phi})
+      for (const double cutoff : {none, 0.5 * c}) {
+        const BasicMohrCoulombReturn<double> exact(c, phi, psi, cutoff, K, G);
+        const auto f = [](double v) { return static_cast<float>(v); };
+        const BasicMohrCoulombReturn<float> single(f(c), f(phi), f(psi), f(cutoff), f(K), f(G));
+        int plastic = 0;
+        for (const double mean : {-300e3, -40e3, -2e3, 8e3, 60e3})
+          for (const double size : {0.0, 5e3, 60e3, 400e3})
+            for (const double lode : {0.0, 0.4, 1.0, 1.6, 2.5, 3.1}) {
+              Eigen::Vector3d trial =
+                  Eigen::Vector3d::Constant(mean) +
+                  size * Eigen::Vector3d(std::cos(lode), std::cos(lode - 2 * M_PI / 3),
+                                         std::cos(lode + 2 * M_PI / 3));
+              std::sort(trial.data(), trial.data() + 3, std::greater<>());
+              Eigen::Vector3f rounded = trial.cast<float>();
+              trial = rounded.cast<double>();  // both start from the same stress
+              INFO("phi " << phi << ", psi " << psi << ", cut-off " << cutoff << ", trial "
+                          << trial.transpose());
+              Eigen::Vector3d in_double = trial;
+              const auto od = exact.apply(in_double);
+              const auto of = single.apply(rounded);
+              const double scale = std::max(trial.cwiseAbs().maxCoeff(), exact.sigma_c());
+              CHECK(of.plastic == od.plastic);
+              CHECK(of.to_apex == od.to_apex);
+              CHECK((rounded.cast<double>() - in_double).norm() <= 1e-5 * scale);
+              CHECK(single.worst_violation(rounded) <= 1e-4f);
+              Eigen::Vector3f again = rounded;
+              CHECK_FALSE(single.apply(again).plastic);
+              plastic += od.plastic;
+            }
+        CHECK(plastic > 40);
+      }
+}
+
 TEST_CASE("mohr_coulomb: the apex and the tension cut-off", "[materials][plasticity]") {
   constexpr Real c = 10e3, K = 2e7, G = 1.2e7;
   const Real cot = 1 / std::tan(30 * M_PI / 180);

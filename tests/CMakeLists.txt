@@ -65,6 +65,9 @@ set_tests_properties(cli_run_check_and_refusals PROPERTIES LABELS cases)
 add_test(NAME cli_bad_scenes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_bad_scenes.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_bad_scenes PROPERTIES LABELS cases)
+add_test(NAME shipped_scenes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_shipped_scenes.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
+set_tests_properties(shipped_scenes PROPERTIES LABELS cases)
 add_test(NAME cli_reliability
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_reliability.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_reliability PROPERTIES LABELS cases)

@@ -8,8 +8,6 @@ Four runs at each spacing, E_R/E_F = 10:
   that the soil comes to rest (the balance 3.27 s, each part 4 s, damped; the kinetic energy
   and largest speed at each end are printed). Compared with pit_displacements.py's points
   (cases/reference/pit/displacements.csv).
-  `elastic_corrected` and `elastic_h1.2` are the same with `physics.formulation =
-  "corrected"` and with h/dx = 1.2.
 - `mark`: the scene as it is (the source's formulation, failure mark, viscosity), its stages
   ended at the times its step counts give at 0.5 m (3.27 s, then 1.31 s a part), so that
   every spacing sees the same excavation in time. Failed area = count x dx^2 per stage and
@@ -22,6 +20,10 @@ Four runs at each spacing, E_R/E_F = 10:
   same times: the yielded area (any plastic shear strain) and the plastic zone's (strain
   above 0.5 %, the shear bands) with its outline, the largest settlement and wall
   deflection since the balance (profiles.csv).
+- A kind may end in variants: `_corrected` (`physics.formulation = "corrected"`; the plastic
+  kind then adds `hourglass`, which the corrected force needs), `_h1.2` (h/dx = 1.2) and
+  `_float` (the `release-float` build, --float-binary), e.g. `elastic_corrected`,
+  `plastic_corrected`, `elastic_float`.
 
 Every run lays its particles on one lattice (`scene.lattice = "shared"`): the scene's boxes are
 whole multiples of 0.5 m, not of 1.0 or 0.35 m (the wall's 1 m is 2.86 dx at 0.35), and on
@@ -35,6 +37,7 @@ at 1.0 m one. At dx = 1.0 m the side rollers and the base are made 3 m thick (th
 usage: pit_resolution.py OUT [--spacings 1.0,0.5,0.35] [--runs elastic,mark,mark_ramp,plastic]
        (a run KIND:DX+DX takes that kind at those spacings only, e.g. elastic_corrected:0.5)
                          [--binary build/release/apps/iksph] [--threads 1]
+                         [--float-binary build/release-float/apps/iksph]
 Writes OUT/pit_resolution_displacements.csv, OUT/pit_resolution_KIND.csv for the others,
 OUT/pit_resolution.png and the runs in OUT/KIND_DX; a run already in OUT (its summary.json)
 is not run again.
@@ -78,35 +81,65 @@ def coarse_boundaries(spacing):
             "--set", f"bodies.9.box={{lower=[{-t},{-t}],upper=[{180 + t},0.0]}}"]
 
 
-# The elastic pit's variants beside the plain one (the formulation and h/dx as dimensions).
-ELASTIC_VARIANTS = {"elastic": [],
-                    "elastic_corrected": ["--set", 'physics.formulation="corrected"'],
-                    "elastic_h1.2": ["--set", "scene.smoothing_ratio=1.2"]}
+# Variants a kind's name may end in (the formulation, h/dx and the precision as dimensions):
+# their --set lines; `_float` runs the release-float build instead (--float-binary).
+VARIANTS = {"_corrected": ["--set", 'physics.formulation="corrected"'],
+            "_h1.2": ["--set", "scene.smoothing_ratio=1.2"],
+            "_float": []}
+BASES = ("elastic", "mark_ramp", "mark", "plastic")
 
 
-def run(binary, kind, spacing, out, threads):
-    if os.path.exists(os.path.join(out, "summary.json")):
-        return
-    scene = "pit_walls_plastic.toml" if kind == "plastic" else "pit_walls.toml"
+def split_kind(kind):
+    """(base, [variant suffixes]) of a kind such as plastic_corrected; unknown ones refused."""
+    base = next((b for b in BASES if kind.startswith(b)), None)
+    rest, variants = kind[len(base or ""):], []
+    while base and rest:
+        suffix = next((v for v in VARIANTS if rest.startswith(v)), None)
+        if suffix is None:
+            break
+        variants.append(suffix)
+        rest = rest[len(suffix):]
+    if base is None or rest:
+        raise SystemExit(f"--runs: unknown kind '{kind}' (a base of {', '.join(BASES)} "
+                         f"followed by any of {', '.join(VARIANTS)})")
+    return base, variants
+
+
+def run(binaries, kind, spacing, out, threads, ratio=RATIO):
+    if not os.path.exists(os.path.join(out, "summary.json")):
+        run_iksph(command(binaries, kind, spacing, out, threads, ratio), out)
+
+
+def command(binaries, kind, spacing, out, threads, ratio=RATIO):
+    """The `iksph run` line of one run (tests/cases/test_shipped_scenes.sh holds
+    cases/pit_walls_converged.toml to plastic_corrected's at 0.5 m)."""
+    base, variants = split_kind(kind)
+    binary = binaries["_float" if "_float" in variants else "double"]
+    scene = "pit_walls_plastic.toml" if base == "plastic" else "pit_walls.toml"
     common = [binary, "run", os.path.join(ROOT, "cases", scene), "--quiet",
               "--threads", str(threads), "--no-figures", "--out", out,
-              "--set", f"scene.spacing={spacing}", "--set", f"walls.stiffness_ratio={RATIO}",
+              "--set", f"scene.spacing={spacing}", "--set", f"walls.stiffness_ratio={ratio}",
               "--set", 'scene.lattice="shared"']
     common += coarse_boundaries(spacing)
-    if kind.startswith("elastic"):
+    if base == "elastic":
         extra = ["--set", "materials.0.cohesion=1e12",
                  "--set", "materials.0.tensile_strength=1e12",
                  "--set", 'scene.effects=["gravity","viscosity","damping","failure",'
                           '"excavation","hourglass"]',
                  "--set", stages(REST_PART_TIME)]
-        extra += ELASTIC_VARIANTS[kind]
     else:
         extra = ["--set", stages(SOURCE_PART_TIME)]
-    if kind == "mark_ramp":
+    if base == "plastic" and "_corrected" in variants:
+        # the corrected force needs the zero-energy-mode control (cases/README.md)
+        extra += ["--set", 'scene.effects=["gravity","damping","viscosity","excavation",'
+                           '"hourglass"]']
+    for v in variants:
+        extra += VARIANTS[v]
+    if base == "mark_ramp":
         for k in range(len(PARTS)):
             extra += ["--set", f'excavation.{k}.release="ramp"',
                       "--set", f"excavation.{k}.release_time=0.8"]
-    run_iksph(common + extra, out)
+    return common + extra
 
 
 def run_iksph(command, out):
@@ -142,6 +175,7 @@ def displacement_rows(run_dir, spacing):
 
 
 PLASTIC_ZONE_STRAIN = 0.005
+PLASTIC_KINDS = ("plastic", "plastic_corrected", "plastic_float")
 
 
 def outline(points, attributes, bottom, failed):
@@ -250,6 +284,8 @@ def figure(out_dir):
     zones = [("mark", "failed_area_m2", "failure mark: failed area (m$^2$)"),
              ("mark_ramp", "failed_area_m2", "failure mark, ramp release: failed area (m$^2$)"),
              ("plastic", "plastic_zone_area_m2", "mohr_coulomb: plastic zone, strain > 0.5 % (m$^2$)"),
+             ("plastic_corrected", "plastic_zone_area_m2",
+              "mohr_coulomb, corrected formulation: plastic zone (m$^2$)"),
              ("plastic", "wall_deflection_mm", "mohr_coulomb: largest wall deflection (mm)")]
     panels = [(label, errors[label]) for _, _, label in TRACKED if label in errors]
     panels += [(title, (kind, key)) for kind, key, title in zones
@@ -315,43 +351,77 @@ def front(points):
             if not any(q[0] <= p[0] and q[1] <= p[1] and q[:2] != p[:2] for q in points)]
 
 
-def pareto(out_dir):
-    """pit_resolution_pareto.png: each setting's error against its wall time, the front
-    marked. Left: the elastic displacements' largest error against the FE; right: the
-    plastic zone's change against the finest run after parts 2-4."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    panels = []
+NAMES = {"elastic": "paper", "elastic_corrected": "corrected", "elastic_h1.2": "paper, h/dx 1.2",
+         "elastic_float": "paper, float", "plastic": "paper", "plastic_corrected": "corrected",
+         "plastic_float": "paper, float"}
+# The recommendation (cases/pit_walls_converged.toml): the corrected formulation at 0.5 m.
+RECOMMENDED = {("elastic_corrected", 0.5), ("plastic_corrected", 0.5)}
+ELASTIC_STUDY = "elastic pit at rest: largest displacement error against the FE (%)"
+
+
+def cost_points(out_dir):
+    """[(study, [(wall s, error %, label, kind, dx)])]: the elastic displacements' largest
+    error against the FE, and the plastic zone's largest change against the finest plastic run
+    after parts 2-4 (part 1's zone is a few particles)."""
+    studies = []
     errors = worst_errors(read_rows(os.path.join(out_dir, "pit_resolution_displacements.csv")))
-    names = {"elastic": "paper", "elastic_corrected": "corrected", "elastic_h1.2": "paper, h/dx 1.2"}
     elastic = [(summary(os.path.join(out_dir, f"{run}_{dx:g}"))["wall_seconds"], 100 * e,
-                f"{names.get(run, run)}, dx {dx:g}") for (run, dx), e in errors.items()]
+                f"{NAMES.get(run, run)}, dx {dx:g}", run, dx)
+               for (run, dx), e in sorted(errors.items())]
     if elastic:
-        panels.append(("elastic pit at rest: largest displacement error against the FE (%)",
-                       elastic))
+        studies.append((ELASTIC_STUDY, elastic))
     plastic = read_rows(os.path.join(out_dir, "pit_resolution_plastic.csv"))
     if plastic:
         finest = min(float(r["spacing_m"]) for r in plastic)
         ref = {r["stage"]: float(r["plastic_zone_area_m2"]) for r in plastic
                if float(r["spacing_m"]) == finest}
         points = []
-        for dx in sorted({float(r["spacing_m"]) for r in plastic} - {finest}):
-            change = max(abs(float(r["plastic_zone_area_m2"]) / ref[r["stage"]] - 1)
-                         for r in plastic if float(r["spacing_m"]) == dx and
-                         r["stage"] != "excavate part 1" and r["stage"] in ref)
-            cost = summary(os.path.join(out_dir, f"plastic_{dx:g}"))["wall_seconds"]
-            points.append((cost, 100 * change, f"dx {dx:g}"))
-        panels.append((f"plastic pit: plastic zone's largest change against dx {finest:g} m (%)",
-                       points))
+        for kind in PLASTIC_KINDS:
+            rows = read_rows(os.path.join(out_dir, f"pit_resolution_{kind}.csv"))
+            for dx in sorted({float(r["spacing_m"]) for r in rows}):
+                if kind == "plastic" and dx == finest:
+                    continue
+                change = max(abs(float(r["plastic_zone_area_m2"]) / ref[r["stage"]] - 1)
+                             for r in rows if float(r["spacing_m"]) == dx and
+                             r["stage"] != "excavate part 1" and r["stage"] in ref)
+                cost = summary(os.path.join(out_dir, f"{kind}_{dx:g}"))["wall_seconds"]
+                points.append((cost, 100 * change, f"{NAMES.get(kind, kind)}, dx {dx:g}", kind,
+                               dx))
+        studies.append((f"plastic pit: plastic zone's largest change against paper dx "
+                        f"{finest:g} m (%, parts 2-4)", points))
+    return studies
+
+
+def write_costs(out_dir, studies):
+    """pit_resolution_cost.csv: a row per setting and study (run_study.py's pit panel)."""
+    rows = [{"study": "elastic displacements" if title == ELASTIC_STUDY else "plastic zone",
+             "setting": label, "kind": kind, "spacing_m": dx, "wall_seconds": round(cost, 1),
+             "error_percent": round(error, 2),
+             "recommended": (kind, dx) in RECOMMENDED}
+            for title, points in studies for cost, error, label, kind, dx in points]
+    if rows:
+        write(os.path.join(out_dir, "pit_resolution_cost.csv"), rows)
+
+
+def pareto(out_dir):
+    """pit_resolution_pareto.png: each setting's error against its wall time, the front
+    marked, the recommendation ringed."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    panels = [(title, [p[:3] for p in points], {p[2] for p in points if p[3:] in RECOMMENDED})
+              for title, points in cost_points(out_dir)]
     if not panels:
         return
     fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 4.5), squeeze=False)
-    for ax, (title, points) in zip(axes[0], panels):
+    for ax, (title, points, recommended) in zip(axes[0], panels):
         on_front = front(points)
         for cost, error, label in points:
             marker = "o" if (cost, error, label) in on_front else "s"
             ax.plot(cost, error, marker, ms=7, color="C0" if marker == "o" else "0.6")
+            if label in recommended:
+                ax.plot(cost, error, "o", ms=15, mfc="none", mec="C3", mew=1.5,
+                        label="recommended (pit_walls_converged.toml)")
             ax.annotate(label, (cost, error), textcoords="offset points", xytext=(6, 4),
                         fontsize=8)
         line = sorted(on_front)
@@ -423,6 +493,8 @@ def main(argv):
     parser.add_argument("--spacings", default="1.0,0.5,0.35")
     parser.add_argument("--runs", default="elastic,mark,mark_ramp,plastic")
     parser.add_argument("--binary", default=os.path.join(ROOT, "build", "release", "apps", "iksph"))
+    parser.add_argument("--float-binary",
+                        default=os.path.join(ROOT, "build", "release-float", "apps", "iksph"))
     parser.add_argument("--threads", default="1")
     args = parser.parse_args(argv)
     spacings = [float(s) for s in args.spacings.split(",")]
@@ -434,12 +506,13 @@ def main(argv):
     for kind, kind_spacings in kinds:
         for spacing in kind_spacings:
             run_dir = os.path.join(args.out, f"{kind}_{spacing:g}")
-            run(args.binary, kind, spacing, run_dir, args.threads)
+            run({"double": args.binary, "_float": args.float_binary}, kind, spacing, run_dir,
+                args.threads)
             s = summary(run_dir)
             print(f"{kind} dx = {spacing:g} m: {s['particles']} particles, {s['steps']} steps, "
                   f"{s['wall_seconds']:.0f} s on {s['threads']} thread(s), {s['status']}",
                   flush=True)
-            if kind.startswith("elastic"):
+            if split_kind(kind)[0] == "elastic":
                 displacements += [dict(r, run=kind) for r in displacement_rows(run_dir, spacing)]
             else:
                 zones.setdefault(kind, []).extend(failed_rows(run_dir, spacing))
@@ -450,6 +523,7 @@ def main(argv):
         for r in rows:
             print(", ".join(f"{k} {v}" for k, v in r.items()))
     figure(args.out)
+    write_costs(args.out, cost_points(args.out))
     pareto(args.out)
     for kind in zones:
         zone_maps(args.out, kind, spacings)

@@ -4,10 +4,12 @@ against its finite-element reference, run with one accuracy setting changed at a
 
 usage: run_study.py IKSPH_BINARY OUT_DIR [--quick] [--float FLOAT_BINARY] [--only VARIED,...]
                     [--cases CASE,...] [--merge CSV]
+       run_study.py --replot OUT_DIR      (the figure again from OUT_DIR/accuracy_cost.csv)
 
 For each run: the error against the reference and the wall time of `iksph run` on one thread.
 Writes OUT_DIR/accuracy_cost.csv and OUT_DIR/accuracy_cost.png (error against time, log-log,
-each case's Pareto front joined), and prints the observed convergence orders. --quick runs
+each case's Pareto front joined; its first panel is the pit's, from pit_resolution.py's
+perf/accuracy_cost/pit_resolution_cost.csv, the recommended setting ringed), and prints the observed convergence orders. --quick runs
 the coarsest levels only (a smoke test of the script itself). --float names a build that
 computes in float (`cmake --preset release-float && cmake --build --preset release-float`):
 each case's spacing levels are run with it too. --only runs the named dimensions alone
@@ -209,29 +211,74 @@ def order(rows, key):
     return float(np.polyfit(x, y, 1)[0])
 
 
-def figure(rows, path):
-    """One panel per case: error against time, the Pareto front joined, each point labelled."""
+PIT_COSTS = os.path.join(ROOT, "perf", "accuracy_cost", "pit_resolution_cost.csv")
+
+
+def pit_rows(path):
+    """The pit's elastic displacements against the FE (pit_resolution.py's
+    pit_resolution_cost.csv) as rows of this study: the pit's own panel."""
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        mine = [r for r in csv.DictReader(f) if r["study"] == "elastic displacements"]
+    varied = lambda r: ("float" if "float" in r["kind"] else "formulation"  # noqa: E731
+                        if "corrected" in r["kind"] else "h/dx" if "h1.2" in r["kind"]
+                        else "default" if float(r["spacing_m"]) == 0.5 else "spacing")
+    return [{"case": "pit (elastic, at rest)", "varied": varied(r), "label": r["setting"],
+             "seconds": float(r["wall_seconds"]), "error": float(r["error_percent"]) / 100,
+             "recommended": r["recommended"] == "True"} for r in mine]
+
+
+def number_groups(rows, near=0.06):
+    """[(numbers, point)]: the rows' 1-based numbers, those whose points lie within `near` of
+    the panel's log-log extent of one another joined under one label ("2,3")."""
+    logs = np.log10([[r["seconds"], r["error"]] for r in rows])
+    span = np.maximum(logs.max(axis=0) - logs.min(axis=0), 1e-9)
+    groups = []
+    for k, p in enumerate(logs):
+        home = next((g for g in groups if np.all(np.abs((p - logs[g[0]]) / span) < near)), None)
+        if home is None:
+            groups.append([k])
+        else:
+            home.append(k)
+    return [([k + 1 for k in g], (rows[g[0]]["seconds"], rows[g[0]]["error"])) for g in groups]
+
+
+def figure(rows, path, pit=()):
+    """One panel per case, the pit's first: error against time, the Pareto front joined. The
+    points are numbered and each panel lists its numbers' settings, so that no label runs
+    into another; the pit's recommended setting is ringed."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    cases = [c for c in CASES if any(r["case"] == c for r in rows)]
+    rows = list(pit) + list(rows)
+    cases = ["pit (elastic, at rest)"] * bool(pit) + [
+        c for c in CASES if any(r["case"] == c for r in rows)]
     columns = 3
     lines = (len(cases) + columns - 1) // columns
-    fig, axes = plt.subplots(lines, columns, figsize=(5 * columns, 4.2 * lines), squeeze=False)
+    fig, axes = plt.subplots(lines, columns, figsize=(6.2 * columns, 4.4 * lines + 0.8),
+                             squeeze=False)
     markers = {"default": "o", "spacing": "s", "h/dx": "^", "cfl": "v", "float": "x",
                "formulation": "D"}
     colours = {"default": "k", "spacing": "C0", "h/dx": "C1", "cfl": "C2", "float": "C3",
                "formulation": "C4"}
     for ax, case in zip(axes.flat, cases):
-        mine = [r for r in rows if r["case"] == case]
+        mine = sorted((r for r in rows if r["case"] == case),
+                      key=lambda r: (r["seconds"], r["error"]))
         front = sorted((mine[k] for k in pareto(mine)), key=lambda r: r["seconds"])
         ax.plot([r["seconds"] for r in front], [r["error"] for r in front], "-", color="grey",
-                alpha=0.5, label="Pareto front")
-        for k, r in enumerate(sorted(mine, key=lambda r: (r["seconds"], r["error"]))):
+                alpha=0.5)
+        key = []
+        for number, r in enumerate(mine, start=1):
             ax.plot(r["seconds"], r["error"], markers[r["varied"]], color=colours[r["varied"]])
-            # Labels alternate above and below their point, so that neighbours do not collide.
-            ax.annotate(r["label"], (r["seconds"], r["error"]), fontsize=6.5,
-                        textcoords="offset points", xytext=(4, 6 if k % 2 == 0 else -10))
+            if r.get("recommended"):
+                ax.plot(r["seconds"], r["error"], "o", ms=16, mfc="none", mec="C3", mew=1.5)
+            key.append(f"{number} {r['label']}" + (" (recommended)" if r.get("recommended")
+                                                     else ""))
+        for numbers, (x, y) in number_groups(mine):
+            ax.annotate(",".join(map(str, numbers)), (x, y), fontsize=7,
+                        textcoords="offset points", xytext=(4, 3))
+        ax.text(1.02, 1.0, "\n".join(key), transform=ax.transAxes, fontsize=6.5, va="top")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_title(case)
@@ -242,10 +289,14 @@ def figure(rows, path):
         ax.axis("off")
     handles = [plt.Line2D([], [], marker=m, linestyle="", color=colours[v], label=f"varied: {v}")
                for v, m in markers.items()]
-    fig.legend(handles=handles, loc="lower right", fontsize=8)
-    fig.suptitle("What accuracy costs in time")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    handles += [plt.Line2D([], [], color="grey", alpha=0.5, label="Pareto front"),
+                plt.Line2D([], [], marker="o", ms=12, mfc="none", mec="C3", linestyle="",
+                           label="the pit's recommended setting (cases/pit_walls_converged.toml)")]
+    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8)
+    fig.suptitle("What accuracy costs in time (the pit: its elastic displacements' largest "
+                 "error against CalculiX over the four parts)")
+    fig.tight_layout(rect=(0, 0.8 / (4.4 * lines + 0.8), 1, 1))
+    fig.savefig(path, dpi=100)
 
 
 def main(binary, out_dir, quick, float_binary, only, merge, cases):
@@ -297,7 +348,16 @@ def main(binary, out_dir, quick, float_binary, only, merge, cases):
             if same:
                 print(f"{case}: float at dx {f['spacing']}: error {f['error']:.3e} against "
                       f"{same[0]['error']:.3e} in double, time x{f['seconds'] / same[0]['seconds']:.2f}")
-    figure(rows, os.path.join(out_dir, "accuracy_cost.png"))
+    figure(rows, os.path.join(out_dir, "accuracy_cost.png"), pit_rows(PIT_COSTS))
+    return 0
+
+
+def replot(out_dir):
+    """Redraws OUT_DIR/accuracy_cost.png from its CSV without running anything."""
+    with open(os.path.join(out_dir, "accuracy_cost.csv")) as f:
+        rows = [dict(r, seconds=float(r["seconds"]), error=float(r["error"]))
+                for r in csv.DictReader(f)]
+    figure(rows, os.path.join(out_dir, "accuracy_cost.png"), pit_rows(PIT_COSTS))
     return 0
 
 
@@ -306,6 +366,8 @@ if __name__ == "__main__":
         print(__doc__)
         sys.exit(2)
     rest = sys.argv[3:]
+    if sys.argv[1] == "--replot":
+        sys.exit(replot(sys.argv[2]))
     float_binary = rest[rest.index("--float") + 1] if "--float" in rest else None
     only = set(rest[rest.index("--only") + 1].split(",")) if "--only" in rest else None
     merge = rest[rest.index("--merge") + 1] if "--merge" in rest else None

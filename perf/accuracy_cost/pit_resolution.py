@@ -361,8 +361,8 @@ ELASTIC_STUDY = "elastic pit at rest: largest displacement error against the FE 
 
 def cost_points(out_dir):
     """[(study, [(wall s, error %, label, kind, dx)])]: the elastic displacements' largest
-    error against the FE, and the plastic zone's largest change against the finest plastic run
-    after parts 2-4 (part 1's zone is a few particles)."""
+    error against the FE, and the plastic zone's largest change against the same
+    formulation's finest run after parts 2-4 (part 1's zone is a few particles)."""
     studies = []
     errors = worst_errors(read_rows(os.path.join(out_dir, "pit_resolution_displacements.csv")))
     elastic = [(summary(os.path.join(out_dir, f"{run}_{dx:g}"))["wall_seconds"], 100 * e,
@@ -370,25 +370,28 @@ def cost_points(out_dir):
                for (run, dx), e in sorted(errors.items())]
     if elastic:
         studies.append((ELASTIC_STUDY, elastic))
-    plastic = read_rows(os.path.join(out_dir, "pit_resolution_plastic.csv"))
-    if plastic:
-        finest = min(float(r["spacing_m"]) for r in plastic)
-        ref = {r["stage"]: float(r["plastic_zone_area_m2"]) for r in plastic
+    points = []
+    for kind in PLASTIC_KINDS:
+        # Each formulation against its own finest run; float against double's.
+        reference = "plastic_corrected" if kind == "plastic_corrected" else "plastic"
+        ref_rows = read_rows(os.path.join(out_dir, f"pit_resolution_{reference}.csv"))
+        rows = read_rows(os.path.join(out_dir, f"pit_resolution_{kind}.csv"))
+        if not ref_rows or not rows:
+            continue
+        finest = min(float(r["spacing_m"]) for r in ref_rows)
+        ref = {r["stage"]: float(r["plastic_zone_area_m2"]) for r in ref_rows
                if float(r["spacing_m"]) == finest}
-        points = []
-        for kind in PLASTIC_KINDS:
-            rows = read_rows(os.path.join(out_dir, f"pit_resolution_{kind}.csv"))
-            for dx in sorted({float(r["spacing_m"]) for r in rows}):
-                if kind == "plastic" and dx == finest:
-                    continue
-                change = max(abs(float(r["plastic_zone_area_m2"]) / ref[r["stage"]] - 1)
-                             for r in rows if float(r["spacing_m"]) == dx and
-                             r["stage"] != "excavate part 1" and r["stage"] in ref)
-                cost = summary(os.path.join(out_dir, f"{kind}_{dx:g}"))["wall_seconds"]
-                points.append((cost, 100 * change, f"{NAMES.get(kind, kind)}, dx {dx:g}", kind,
-                               dx))
-        studies.append((f"plastic pit: plastic zone's largest change against paper dx "
-                        f"{finest:g} m (%, parts 2-4)", points))
+        for dx in sorted({float(r["spacing_m"]) for r in rows}):
+            if kind == reference and dx == finest:
+                continue
+            change = max(abs(float(r["plastic_zone_area_m2"]) / ref[r["stage"]] - 1)
+                         for r in rows if float(r["spacing_m"]) == dx and
+                         r["stage"] != "excavate part 1" and r["stage"] in ref)
+            cost = summary(os.path.join(out_dir, f"{kind}_{dx:g}"))["wall_seconds"]
+            points.append((cost, 100 * change, f"{NAMES.get(kind, kind)}, dx {dx:g}", kind, dx))
+    if points:
+        studies.append(("plastic pit: plastic zone's largest change against the same "
+                        "formulation's finest run (%, parts 2-4)", points))
     return studies
 
 
@@ -446,7 +449,7 @@ def zone_maps(out_dir, kind, spacings):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     runs = [(dx, os.path.join(out_dir, f"{kind}_{dx:g}")) for dx in spacings]
-    runs = [(dx, d) for dx, d in runs if os.path.exists(os.path.join(d, "frames.csv"))]
+    runs = [(dx, d) for dx, d in runs if os.path.exists(os.path.join(d, "summary.json"))]
     if not runs:
         return
     ended = [stage_ends(d)[1] for _, d in runs]

@@ -274,6 +274,22 @@ def displacement_errors(rows):
     return out
 
 
+def save_figure(fig, title, path, dpi, fontsize=10):
+    """The suptitle, the layout and the file; the figure closed."""
+    import matplotlib.pyplot as plt
+    fig.suptitle(title, fontsize=fontsize)
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+
+
+def mark_faults(ax, points, colour):
+    """An x on each (x, value, status) point whose run stopped with a numerical fault."""
+    for x, v, status in points:
+        if status != "ended":
+            ax.plot(x, v, "x", ms=10, color=colour)
+
+
 def figure(out_dir):
     """pit_resolution.png: one panel per answer against dx, a line per stage."""
     import matplotlib
@@ -311,9 +327,7 @@ def figure(out_dir):
                                 for r in table if r["stage"] == stage)
                 dx, value, status = zip(*points)
                 line, = ax.plot(dx, value, "-o", ms=4, label=stage.replace("excavate ", ""))
-                for x, v, st in points:
-                    if st != "ended":  # the run's numerical fault: its last good state
-                        ax.plot(x, v, "x", ms=10, color=line.get_color())
+                mark_faults(ax, points, line.get_color())
         ax.set_xscale("log")
         ax.minorticks_off()
         spacings = sorted({float(t) for line in ax.get_lines() for t in line.get_xdata()
@@ -326,11 +340,9 @@ def figure(out_dir):
         ax.legend(fontsize=7)
     for ax in list(axes.flat)[len(panels):]:
         ax.axis("off")
-    fig.suptitle("pit_walls, E_R/E_F = 10, against the particle spacing (x: the run stopped "
-                 "with a numerical fault; its last good state)", fontsize=11)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "pit_resolution.png"), dpi=100)
-    plt.close(fig)
+    save_figure(fig, "pit_walls, E_R/E_F = 10, against the particle spacing (x: the run stopped "
+                "with a numerical fault; its last good state)",
+                os.path.join(out_dir, "pit_resolution.png"), 100, fontsize=11)
 
 
 def worst_errors(rows):
@@ -435,11 +447,8 @@ def pareto(out_dir):
         ax.set_title(title, fontsize=9)
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8)
-    fig.suptitle("pit_walls, E_R/E_F = 10: what each setting costs and how close it comes",
-                 fontsize=10)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "pit_resolution_pareto.png"), dpi=100)
-    plt.close(fig)
+    save_figure(fig, "pit_walls, E_R/E_F = 10: what each setting costs and how close it comes",
+                os.path.join(out_dir, "pit_resolution_pareto.png"), 100)
 
 
 def zone_maps(out_dir, kind, spacings):
@@ -477,10 +486,8 @@ def zone_maps(out_dir, kind, spacings):
         ax.set_aspect("equal")
         ax.set_title(f"dx = {dx:g} m", fontsize=9)
         ax.legend(fontsize=7, loc="lower left", markerscale=5 / size ** 0.5)
-    fig.suptitle(f"pit_walls, {kind}, E_R/E_F = 10: after {stage} (walls green)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, f"pit_resolution_{kind}_zones.png"), dpi=90)
-    plt.close(fig)
+    save_figure(fig, f"pit_walls, {kind}, E_R/E_F = 10: after {stage} (walls green)",
+                os.path.join(out_dir, f"pit_resolution_{kind}_zones.png"), 90)
 
 
 def write(path, rows):

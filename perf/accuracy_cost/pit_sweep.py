@@ -92,9 +92,7 @@ def figure(out, rows, kinds):
                 drawn = True
                 line, = ax.plot([p[0] for p in points], [p[1] for p in points], "-o", ms=4,
                                 label=f"dx {dx:g} m")
-                for x, v, st in points:
-                    if st != "ended":
-                        ax.plot(x, v, "x", ms=10, color=line.get_color())
+                pr.mark_faults(ax, points, line.get_color())
             if not drawn:
                 ax.axis("off")
                 continue
@@ -106,11 +104,9 @@ def figure(out, rows, kinds):
             ax.set_title(f"{kind}: {what}, after {stage.replace('excavate ', '')}", fontsize=9)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
-    fig.suptitle("pit_walls: the stiffness sweep at each particle spacing, stages on the "
-                 "source's times (x: the run stopped with a numerical fault)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "pit_sweep.png"), dpi=95)
-    plt.close(fig)
+    pr.save_figure(fig, "pit_walls: the stiffness sweep at each particle spacing, stages on the "
+                   "source's times (x: the run stopped with a numerical fault)",
+                   os.path.join(out, "pit_sweep.png"), 95)
 
 
 def main(argv):

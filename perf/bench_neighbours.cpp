@@ -220,20 +220,20 @@ void BM_pairs_atomic(benchmark::State& state) {
   const PositionView<D> pos(fx.store);
   const detail::AsBatched<D, decltype(acc)> batched{acc};
   for (auto _ : state) {
-    // Every base cell at once, no colours: concurrent writes need atomics.
+    // Every cell at once, no colours: concurrent writes need atomics.
 #pragma omp parallel
     {
       detail::BatchRoom<D> room;
 #pragma omp for schedule(dynamic, 8)
       for (Index cell = 0; cell < fx.grid.cell_count(); ++cell)
-        detail::batched_pairs_of_base(fx.grid, pos, fx.grid.cell_coords(cell), kRadius * kRadius,
+        detail::batched_pairs_of_cell(fx.grid, pos, fx.grid.cell_coords(cell), kRadius * kRadius,
                                       batched, room);
     }
   }
   report_pairs<D>(state, pairs);
 }
 
-// The same half-stencil traversal, all base cells in order, without OpenMP.
+// The same half-stencil traversal, all cells in order, without OpenMP.
 template <int D>
 void BM_pairs_serial(benchmark::State& state) {
   auto& fx = fixture<D>();
@@ -245,7 +245,7 @@ void BM_pairs_serial(benchmark::State& state) {
   detail::BatchRoom<D> room;
   for (auto _ : state) {
     for (Index cell = 0; cell < fx.grid.cell_count(); ++cell)
-      detail::batched_pairs_of_base(fx.grid, pos, fx.grid.cell_coords(cell), kRadius * kRadius,
+      detail::batched_pairs_of_cell(fx.grid, pos, fx.grid.cell_coords(cell), kRadius * kRadius,
                                     batched, room);
   }
   report_pairs<D>(state, pairs);

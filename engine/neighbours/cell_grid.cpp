@@ -51,12 +51,13 @@ void CellGrid<D>::fit(const PositionView<D>& positions, std::span<const Index> i
     double cells = 1;
     for (int d = 0; d < D; ++d)
       cells *= std::floor(extent[d] / size) + 1;
-    return cells;
+    return cells * kColumnsPerCell;
   };
   while (cells_needed(cell_size) > kMaxCells)
     cell_size *= 2;
 
   cell_size_ = cell_size;
+  inverse_column_width_ = kColumnsPerCell / cell_size;
   origin_ = box.lower;
   cell_count_ = 1;
   for (int d = 0; d < D; ++d) {
@@ -68,7 +69,8 @@ void CellGrid<D>::fit(const PositionView<D>& positions, std::span<const Index> i
 template <int D>
 IVec<D> CellGrid<D>::coords_of(const Vec<D>& x) const {
   IVec<D> c;
-  for (int d = 0; d < D; ++d) {
+  c[0] = column_of(x[0]) / kColumnsPerCell;
+  for (int d = 1; d < D; ++d) {
     const Real s = std::floor((x[d] - origin_[d]) / cell_size_);
     c[d] = static_cast<Index>(std::clamp<Real>(s, 0, dims_[d] - 1));
   }
@@ -88,19 +90,20 @@ void CellGrid<D>::sort(ParticleStore<D>& store, const PositionView<D>& keys) {
   const Index n = store.size();
   if (keys.size != n)
     throw InternalError("cell sort: key positions differ in number from the store");
-  cell_of_.resize(n);
+  column_index_.resize(n);
   clamped_count_ = count_particles(n, [&](Index i) {
     const Vec<D> x = keys[i];
     const IVec<D> c = coords_of(x);
-    cell_of_[i] = linear(c);
+    column_index_[i] = linear(c) * kColumnsPerCell + column_of(x[0]) % kColumnsPerCell;
     const Vec<D> cell_lower = origin_ + c.template cast<Real>() * cell_size_;
     return ((x - cell_lower).array() < 0).any() || ((x - cell_lower).array() > cell_size_).any();
   });
-  cell_start_.assign(cell_count_ + 1, 0);
+  const Index columns = cell_count_ * kColumnsPerCell;
+  column_start_.assign(columns + 1, 0);
   for (Index i = 0; i < n; ++i)
-    ++cell_start_[cell_of_[i] + 1];
-  for (Index c = 0; c < cell_count_; ++c)
-    cell_start_[c + 1] += cell_start_[c];
+    ++column_start_[column_index_[i] + 1];
+  for (Index c = 0; c < columns; ++c)
+    column_start_[c + 1] += column_start_[c];
   new_to_old_.resize(n);
   // Within a cell the particles stay in the order of their ids, whatever order they arrived in:
   // the lattice order they were made in, so that a particle's partners come in the same
@@ -110,7 +113,8 @@ void CellGrid<D>::sort(ParticleStore<D>& store, const PositionView<D>& keys) {
   // cells, often none: then the order is already right and the fields are not moved.
   const auto id = store.integer(Field::id);
   const auto before = [&](Index a, Index b) {
-    return cell_of_[a] < cell_of_[b] || (cell_of_[a] == cell_of_[b] && id[a] < id[b]);
+    return column_index_[a] < column_index_[b] ||
+           (column_index_[a] == column_index_[b] && id[a] < id[b]);
   };
   bool in_order = true;
   for (Index i = 1; i < n && in_order; ++i)
@@ -119,13 +123,13 @@ void CellGrid<D>::sort(ParticleStore<D>& store, const PositionView<D>& keys) {
     std::iota(new_to_old_.begin(), new_to_old_.end(), Index(0));
     return;
   }
-  cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  cursor_.assign(column_start_.begin(), column_start_.end() - 1);
   for (Index i = 0; i < n; ++i)
-    new_to_old_[cursor_[cell_of_[i]]++] = i;
-  // Insertion sort by id inside each cell: a few particles a cell, nearly in order already.
-  for (Index c = 0; c < cell_count_; ++c)
-    for (Index k = cell_start_[c] + 1; k < cell_start_[c + 1]; ++k)
-      for (Index m = k; m > cell_start_[c] && id[new_to_old_[m]] < id[new_to_old_[m - 1]]; --m)
+    new_to_old_[cursor_[column_index_[i]]++] = i;
+  // Insertion sort by id inside each column: a few particles, nearly in order already.
+  for (Index c = 0; c < columns; ++c)
+    for (Index k = column_start_[c] + 1; k < column_start_[c + 1]; ++k)
+      for (Index m = k; m > column_start_[c] && id[new_to_old_[m]] < id[new_to_old_[m - 1]]; --m)
         std::swap(new_to_old_[m], new_to_old_[m - 1]);
   store.permute(new_to_old_);
 }

@@ -1,7 +1,13 @@
 // Linked cells: a regular grid of cells at least as wide as the kernel support, with the
-// particles sorted so that each cell's particles are contiguous (cell_start[c] .. [c+1]).
+// particles sorted so that each cell's particles are contiguous (begin(c) .. end(c)).
+// Each cell is cut along x into kColumnsPerCell columns, and a cell's particles are sorted by
+// column (then by id), so that the pair loop can cut a row of cells to the columns within
+// reach of a particle (pair_loop.hpp): a ball fills a third of its 3^D cells in 2D and a
+// sixth in 3D, and most candidates of whole cells are too far away in x.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <span>
 #include <vector>
@@ -30,12 +36,14 @@ class CellGrid {
     fit(PositionView<D>(store), store.integer(Field::id), cell_size, core_box);
   }
 
-  // Counting sort of the store by the cells of `keys`, by id within each cell; rebuilds the
-  // cell ranges. Post: the particles of cell c are [begin(c), end(c)), in increasing id.
+  // Counting sort of the store by the columns of `keys`, by id within each column; rebuilds
+  // the cell and column ranges. Post: the particles of cell c are [begin(c), end(c)), those
+  // of its column k [column_begin(c * kColumnsPerCell + k), ...), each in increasing id.
   void sort(ParticleStore<D>& store, const PositionView<D>& keys);
   void sort(ParticleStore<D>& store) { sort(store, PositionView<D>(store)); }
 
-  // Cell of a position (clamped to the grid), as coordinates and as a linear index.
+  // Cell of a position (clamped to the grid), as coordinates and as a linear index. Its x
+  // coordinate is the column's divided by kColumnsPerCell, so cell and column always agree.
   IVec<D> coords_of(const Vec<D>& x) const;
   Index linear(const IVec<D>& c) const;
   // The coordinates of a cell from its linear index (the inverse of linear()).
@@ -52,8 +60,18 @@ class CellGrid {
   Index cell_count() const { return cell_count_; }
   Real cell_size() const { return cell_size_; }
   const Vec<D>& origin() const { return origin_; }
-  Index begin(Index cell) const { return cell_start_[cell]; }
-  Index end(Index cell) const { return cell_start_[cell + 1]; }
+  Index begin(Index cell) const { return column_start_[cell * kColumnsPerCell]; }
+  Index end(Index cell) const { return column_start_[(cell + 1) * kColumnsPerCell]; }
+
+  // Columns: the cells cut along x. column_of(x) counts along x over the whole grid
+  // (0 .. dims[0] * kColumnsPerCell - 1, clamped); column k of the cell row whose first cell
+  // has linear index `first` is first * kColumnsPerCell + k. column_of is monotone in x.
+  Index column_of(Real x) const {
+    const Real s = std::floor((x - origin_[0]) * inverse_column_width_);
+    return static_cast<Index>(std::clamp<Real>(s, 0, Real(dims_[0] * kColumnsPerCell - 1)));
+  }
+  Index column_begin(Index column) const { return column_start_[column]; }
+  Index column_end(Index column) const { return column_start_[column + 1]; }
   // Particles that lay outside the grid at the last sort and were clamped into an edge cell.
   Index clamped_count() const { return clamped_count_; }
   // Positions of the last sort: new index -> index before the sort.
@@ -61,16 +79,18 @@ class CellGrid {
 
   // Cells beyond the core box on each side; enough for boundary layers and small motion.
   static constexpr int kMarginCells = 4;
-  static constexpr double kMaxCells = 1 << 26;
+  static constexpr double kMaxCells = 1 << 26;  // counted in columns
+  static constexpr int kColumnsPerCell = 4;     // perf/RESULTS.md, "Rows of cells"
 
  private:
   Vec<D> origin_ = Vec<D>::Zero();
   Real cell_size_ = 1;
   IVec<D> dims_ = IVec<D>::Ones();
   Index cell_count_ = 1;
+  Real inverse_column_width_ = 1;
   Index clamped_count_ = 0;
-  std::vector<Index> cell_start_;
-  std::vector<Index> cell_of_;
+  std::vector<Index> column_start_;
+  std::vector<Index> column_index_;
   std::vector<Index> new_to_old_;
   std::vector<Index> cursor_;
 };

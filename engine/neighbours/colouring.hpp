@@ -1,47 +1,39 @@
-// The C08 cell pairs (after AutoPas's C08 traversal) and the schedule that colours them.
+// The half stencil by rows of cells and the schedule that colours it.
 //
-// Every unordered pair of neighbouring cells (a, b) belongs to the base cell min(a, b), taken
-// component by component, so both lie in the base's 2^D block. The cell pairs of one base are
-// the pairs of block corners (s, t) with no common unit offset (s & t == 0 as bit masks).
+// A particle of cell a = (ax, ay[, az]) takes its partners from rows of cells along x: its own
+// row (cell a after it, then a + x) and the rows above it, each three cells ax - 1 .. ax + 1
+// wide: in 2D the row at ay + 1; in 3D the rows at (ay + 1, az) and (ay - 1 .. ay + 1, az + 1).
+// So every unordered pair of neighbouring cells is taken once, from its lower cell in the
+// order (last axis, ..., x). A row's cells are adjacent in memory (x varies fastest), so each
+// row is one range of particles (the gathering cuts it to the columns within reach,
+// pair_loop.hpp). The C08 base cells this replaced split the same cells into more, shorter
+// ranges, whose tails cost the vector lanes most of a vector each (perf/RESULTS.md, "Rows of
+// cells").
 //
-// The bases are scheduled in slabs: slab s holds the bases whose last coordinate is s, in
-// memory order. A base writes only its block, so slab s writes the cell layers s and s + 1,
-// and two slabs of one parity never write a common cell: the slabs of a parity run in
-// parallel, a slab on one thread, the even parity first. (Colouring every base by the parity
-// of all its coordinates, 2^D colours, reads each cell once per colour; a slab sweeps its two
-// layers once, so each cell is read twice a step and in memory order.) The order in which a
-// particle receives its pairs depends only on the parity and the place in the slab, never on
-// the threads.
+// The cells are scheduled in slabs: slab s holds the cells whose last coordinate is s, in
+// memory order. A cell's rows lie in its own layer and the next, so slab s writes the layers
+// s and s + 1, and two slabs of one parity never write a common cell: the slabs of a parity
+// run in parallel, a slab on one thread, the even parity first. The order in which a particle
+// receives its pairs depends only on the parity and the place in the slab, never on the
+// threads.
 #pragma once
 
 #include <array>
-#include <utility>
 
 #include "engine/core/types.hpp"
 
 namespace iksph {
 
 template <int D>
-struct C08 {
-  static constexpr int corner_count = 1 << D;
-
-  // Pairs of corner masks (bit d set: offset +1 along axis d) handled by one base cell.
-  static constexpr auto cell_pairs = [] {
-    constexpr int n = D == 2 ? 5 : 14;
-    std::array<std::pair<int, int>, n> pairs{};
-    int k = 0;
-    for (int s = 0; s < corner_count; ++s)
-      for (int t = s; t < corner_count; ++t)
-        if ((s & t) == 0) pairs[k++] = {s, t};
-    return pairs;
+struct HalfRows {
+  // The rows other than a cell's own, as offsets along the axes 1 .. D - 1, in memory order.
+  static constexpr int count = D == 2 ? 1 : 4;
+  static constexpr std::array<std::array<int, 2>, count> offsets = [] {
+    if constexpr (D == 2)
+      return std::array<std::array<int, 2>, 1>{{{1, 0}}};
+    else
+      return std::array<std::array<int, 2>, 4>{{{1, 0}, {-1, 1}, {0, 1}, {1, 1}}};
   }();
-
-  static IVec<D> corner(int mask) {
-    IVec<D> c;
-    for (int d = 0; d < D; ++d)
-      c[d] = (mask >> d) & 1;
-    return c;
-  }
 };
 
 template <int D>
@@ -54,14 +46,14 @@ struct SlabSchedule {
   }
   static Index slab(int parity, Index j) { return 2 * j + parity; }
 
-  static Index bases_per_slab(const IVec<D>& dims) {
+  static Index cells_per_slab(const IVec<D>& dims) {
     Index count = 1;
     for (int d = 0; d < D - 1; ++d)
       count *= dims[d];
     return count;
   }
-  // The k-th base of a slab, in memory order.
-  static IVec<D> base(const IVec<D>& dims, Index slab, Index k) {
+  // The k-th cell of a slab, in memory order.
+  static IVec<D> cell(const IVec<D>& dims, Index slab, Index k) {
     IVec<D> c;
     for (int d = 0; d < D - 1; ++d) {
       c[d] = k % dims[d];

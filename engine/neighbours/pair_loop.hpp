@@ -7,18 +7,20 @@
 // accumulator (pair_functor.hpp). Threads share the slabs of one parity at a time
 // (colouring.hpp), so no two threads ever write the same particle and no atomics are needed.
 // The order in which a particle receives its pair contributions is fixed by parity, slab,
-// base cell and position in the cells, never by the thread schedule: results are
-// bit-identical for any thread count.
+// cell and position in the rows, never by the thread schedule: results are bit-identical
+// for any thread count.
 // for_each_pair gathers the pairs of a cell's particles first, a cell's worth at a time, and
 // a batched functor (pair_functor.hpp) works out per-pair values for the whole batch in its
 // prepare() before it takes the pairs; any other functor takes them as they are, except one
-// that tests its candidates itself (CandidateRangeFn), which gets the same ranges of
-// candidates in the same order instead. So no functor may move particles.
+// that tests its candidates itself (CandidateRangeFn), which gets the whole rows of cells
+// instead, in the same order. So no functor may move particles.
 // It returns the number of pairs within the support it found (for a functor called pair by
 // pair, the number of calls).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "engine/neighbours/cell_grid.hpp"
@@ -31,72 +33,117 @@ namespace iksph {
 
 namespace detail {
 
-// The C08 cell pairs of a base (C08::cell_pairs), grouped by their first cell s, with second
-// cells t and t + 1 (neighbours along x, hence adjacent in memory after the sort) merged into
-// one range of particles.
-template <int D>
-struct BaseStencil {
-  struct Group {
-    int first_corner;
-    bool with_next_along_x;
-  };
-  struct Source {
-    int corner;
-    int group_count;
-    std::array<Group, C08<D>::corner_count / 2> groups;
-  };
-  static constexpr auto sources = [] {
-    std::array<Source, C08<D>::corner_count> out{};
-    int n = 0;
-    for (const auto& [s, t] : C08<D>::cell_pairs) {  // ordered by s, then t
-      if (n == 0 || out[n - 1].corner != s) out[n++] = Source{s, 0, {}};
-      Source& src = out[n - 1];
-      Group* last = src.group_count > 0 ? &src.groups[src.group_count - 1] : nullptr;
-      if (last && t % 2 == 1 && last->first_corner == t - 1)
-        last->with_next_along_x = true;
-      else
-        src.groups[src.group_count++] = Group{t, false};
-    }
-    return out;
-  }();
-};
-
 struct ParticleRange {
   Index begin, end;
 };
 
-// The partner ranges of the particles of the source's cell a at a base, one per group; none
-// when cell a is outside the grid or empty.
+// One row of cells a particle's partners come from (colouring.hpp): its columns along x,
+// first to last, counted from column_base (the linear index of the row's column 0), its
+// lateral offset from the source cell, and its bounds across x.
 template <int D>
-struct SourceRanges {
+struct CellRow {
+  Index column_base = 0, first_column = 0, last_column = -1;
+  std::array<int, 2> offset{};
+  Vec<D> lower = Vec<D>::Zero(), upper = Vec<D>::Zero();
+};
+
+// The rows of the particles of cell a: rows[0] is a's own (a, then a + x); none when a is
+// empty.
+template <int D>
+struct SourceRows {
   Index a = 0;
   int count = 0;
-  bool first_is_own = false;  // the first range is cell a itself: i's pairs start after i
-  std::array<ParticleRange, C08<D>::corner_count / 2> ranges;
+  std::array<CellRow<D>, HalfRows<D>::count + 1> rows;
 };
 
 template <int D>
-inline SourceRanges<D> source_ranges(const CellGrid<D>& grid, const IVec<D>& base,
-                                     const typename BaseStencil<D>::Source& source) {
-  SourceRanges<D> out;
-  const IVec<D>& dims = grid.dims();
-  const auto inside = [&](const IVec<D>& c) { return (c.array() < dims.array()).all(); };
-  const IVec<D> ca = base + C08<D>::corner(source.corner);
-  if (!inside(ca)) return out;
+inline SourceRows<D> source_rows(const CellGrid<D>& grid, const IVec<D>& ca) {
+  constexpr int n = CellGrid<D>::kColumnsPerCell;
+  SourceRows<D> out;
   out.a = grid.linear(ca);
   if (grid.begin(out.a) == grid.end(out.a)) return out;
-  for (int g = 0; g < source.group_count; ++g) {
-    const auto& group = source.groups[g];
-    const IVec<D> cb = base + C08<D>::corner(group.first_corner);
-    if (!inside(cb)) continue;
-    const Index b = grid.linear(cb);
-    const bool next = group.with_next_along_x && cb[0] + 1 < dims[0];
-    const ParticleRange r{grid.begin(b), grid.end(next ? b + 1 : b)};
-    if (r.begin < r.end) out.ranges[out.count++] = r;
+  const IVec<D>& dims = grid.dims();
+  const auto row_at = [&](const IVec<D>& c, Index first_cell, Index last_cell,
+                          std::array<int, 2> offset) {
+    IVec<D> start = c;
+    start[0] = 0;
+    CellRow<D> row;
+    row.column_base = grid.linear(start) * n;
+    row.first_column = first_cell * n;
+    row.last_column = last_cell * n + n - 1;
+    row.offset = offset;
+    for (int d = 1; d < D; ++d) {
+      row.lower[d] = grid.origin()[d] + c[d] * grid.cell_size();
+      row.upper[d] = row.lower[d] + grid.cell_size();
+    }
+    return row;
+  };
+  out.rows[out.count++] = row_at(ca, ca[0], std::min<Index>(ca[0] + 1, dims[0] - 1), {0, 0});
+  for (const auto& offset : HalfRows<D>::offsets) {
+    IVec<D> c = ca;
+    bool inside = true;
+    for (int d = 1; d < D; ++d) {
+      c[d] += offset[d - 1];
+      inside = inside && c[d] >= 0 && c[d] < dims[d];
+    }
+    if (!inside) continue;
+    const CellRow<D> row =
+        row_at(c, std::max<Index>(ca[0] - 1, 0), std::min<Index>(ca[0] + 1, dims[0] - 1), offset);
+    if (grid.column_begin(row.column_base + row.first_column) <
+        grid.column_end(row.column_base + row.last_column))
+      out.rows[out.count++] = row;
   }
-  // Only the first group can start at cell a itself (t == s == 0).
-  out.first_is_own = source.groups[0].first_corner == source.corner;
   return out;
+}
+
+// The particles of row k that i takes as candidates: the whole row, the own row after i.
+// What the functors that test their candidates in vector lanes get: cutting the rows to the
+// support (below) saves them only lanes that hold no pair, and costs more than those
+// (perf/RESULTS.md, "Rows of cells").
+template <int D>
+inline bool whole_row(const CellGrid<D>& grid, const SourceRows<D>& s, int k, Index i,
+                      ParticleRange& out) {
+  const CellRow<D>& row = s.rows[k];
+  out.end = grid.column_end(row.column_base + row.last_column);
+  out.begin = k == 0 ? i + 1 : grid.column_begin(row.column_base + row.first_column);
+  return out.begin < out.end;
+}
+
+// The particles of row k that can lie within the support of i (at xi): the columns that the
+// support reaches, narrowed by i's distance to the row across x; the own row starts after i.
+// Conservative by `pad` (far above round-off, far below a column): the distance test still
+// decides each pair, so the pairs are exactly those of the whole rows. Along an axis where the
+// row is in i's own layer the distance counts as zero: particles clamped into the grid's edge
+// cells may lie far outside on either side, together.
+template <int D>
+inline bool row_within_reach(const CellGrid<D>& grid, const SourceRows<D>& s, int k, Index i,
+                             const Vec<D>& xi, Real r2max, Real pad, ParticleRange& out) {
+  const CellRow<D>& row = s.rows[k];
+  Real across2 = 0;
+  for (int d = 1; d < D; ++d) {
+    const int offset = row.offset[d - 1];
+    const Real gap = offset > 0   ? row.lower[d] - xi[d] - pad
+                     : offset < 0 ? xi[d] - row.upper[d] - pad
+                                  : Real(0);
+    if (gap > 0) across2 += gap * gap;
+  }
+  if (across2 >= r2max) return false;
+  const Real reach = std::sqrt(r2max - across2) + pad;
+  const Index last = std::min(grid.column_of(xi[0] + reach), row.last_column);
+  out.end = grid.column_end(row.column_base + last);
+  if (k == 0) {
+    out.begin = i + 1;
+  } else {
+    const Index first = std::max(grid.column_of(xi[0] - reach), row.first_column);
+    out.begin = grid.column_begin(row.column_base + first);
+  }
+  return out.begin < out.end;
+}
+
+// The pad of row_within_reach: a billionth of a cell.
+template <int D>
+inline Real row_pad(const CellGrid<D>& grid) {
+  return 1e-9 * grid.cell_size();
 }
 
 // Thread-private room of the batched traversal.
@@ -110,14 +157,18 @@ struct BatchRoom {
 // of each particle's first.
 template <int D>
 inline void gather_batch(const CellGrid<D>& grid, const PositionView<D>& pos,
-                         const SourceRanges<D>& s, Real r2max, BatchRoom<D>& room) {
+                         const SourceRows<D>& s, Real r2max, BatchRoom<D>& room) {
   const Index begin = grid.begin(s.a), count = grid.end(s.a) - begin;
   Index candidates = 0;
-  for (int k = 0; k < s.count; ++k)
-    candidates += s.ranges[k].end - s.ranges[k].begin;
+  for (int k = 0; k < s.count; ++k) {
+    const CellRow<D>& row = s.rows[k];
+    candidates += grid.column_end(row.column_base + row.last_column) -
+                  grid.column_begin(row.column_base + row.first_column);
+  }
   room.first.resize(count + 1);
   Index* __restrict partner = room.batch.partner.data();
   Real* __restrict r2_out = room.batch.r2.data();
+  const Real pad = row_pad(grid);
   Index n = 0;
   for (Index k_i = 0; k_i < count; ++k_i) {
     const Index i = begin + k_i;
@@ -131,8 +182,9 @@ inline void gather_batch(const CellGrid<D>& grid, const PositionView<D>& pos,
     }
     const Vec<D> xi = pos[i];
     for (int k = 0; k < s.count; ++k) {
-      const Index j_begin = (k == 0 && s.first_is_own) ? i + 1 : s.ranges[k].begin;
-      n = append_within(pos, xi, j_begin, s.ranges[k].end, r2max, partner, r2_out, n);
+      ParticleRange r;
+      if (row_within_reach(grid, s, k, i, xi, r2max, pad, r))
+        n = append_within(pos, xi, r.begin, r.end, r2max, partner, r2_out, n);
     }
   }
   room.first[count] = n;
@@ -140,53 +192,45 @@ inline void gather_batch(const CellGrid<D>& grid, const PositionView<D>& pos,
 }
 
 template <int D, class PairFn>
-inline std::size_t batched_pairs_of_base(const CellGrid<D>& grid, const PositionView<D>& pos,
-                                         const IVec<D>& base, Real r2max, PairFn& fn,
+inline std::size_t batched_pairs_of_cell(const CellGrid<D>& grid, const PositionView<D>& pos,
+                                         const IVec<D>& cell, Real r2max, PairFn& fn,
                                          BatchRoom<D>& room) {
-  std::size_t calls = 0;
-  for (const auto& source : BaseStencil<D>::sources) {
-    if (source.group_count == 0) break;
-    const SourceRanges<D> s = source_ranges(grid, base, source);
-    if (s.count == 0) continue;
-    gather_batch(grid, pos, s, r2max, room);
-    if (room.batch.size == 0) continue;
-    fn.prepare(room.batch);
-    const Index begin = grid.begin(s.a), count = grid.end(s.a) - begin;
-    const Index* partner = room.batch.partner.data();
-    const Real *r2 = room.batch.r2.data(), *r = room.batch.r.data(),
-               *factor = room.batch.gradient_factor.data();
-    for (Index k_i = 0; k_i < count; ++k_i) {
-      const Index i = begin + k_i;
-      const Vec<D> xi = pos[i];
-      auto own = fn.own(i);
-      for (Index p = room.first[k_i]; p < room.first[k_i + 1]; ++p) {
-        const Index j = partner[p];
-        fn(own, i, BatchedPair<D>{j, xi - pos[j], r2[p], r[p], factor[p]});
-      }
-      fn.flush(own, i);
+  const SourceRows<D> s = source_rows(grid, cell);
+  if (s.count == 0) return 0;
+  gather_batch(grid, pos, s, r2max, room);
+  if (room.batch.size == 0) return 0;
+  fn.prepare(room.batch);
+  const Index begin = grid.begin(s.a), count = grid.end(s.a) - begin;
+  const Index* partner = room.batch.partner.data();
+  const Real *r2 = room.batch.r2.data(), *r = room.batch.r.data(),
+             *factor = room.batch.gradient_factor.data();
+  for (Index k_i = 0; k_i < count; ++k_i) {
+    const Index i = begin + k_i;
+    const Vec<D> xi = pos[i];
+    auto own = fn.own(i);
+    for (Index p = room.first[k_i]; p < room.first[k_i + 1]; ++p) {
+      const Index j = partner[p];
+      fn(own, i, BatchedPair<D>{j, xi - pos[j], r2[p], r[p], factor[p]});
     }
-    calls += room.batch.size;
+    fn.flush(own, i);
   }
-  return calls;
+  return room.batch.size;
 }
 
-// The same cells and ranges for a functor that tests its candidates itself.
+// The same rows, whole, for a functor that tests its candidates itself.
 template <int D, class PairFn>
-inline std::size_t candidate_ranges_of_base(const CellGrid<D>& grid, const PositionView<D>& pos,
-                                            const IVec<D>& base, Real r2max, PairFn& fn) {
+inline std::size_t candidate_ranges_of_cell(const CellGrid<D>& grid, const PositionView<D>& pos,
+                                            const IVec<D>& cell, Real r2max, PairFn& fn) {
+  const SourceRows<D> s = source_rows(grid, cell);
+  if (s.count == 0) return 0;
   std::size_t kept = 0;
-  for (const auto& source : BaseStencil<D>::sources) {
-    if (source.group_count == 0) break;
-    const SourceRanges<D> s = source_ranges(grid, base, source);
-    if (s.count == 0) continue;
-    for (Index i = grid.begin(s.a); i < grid.end(s.a); ++i) {
-      auto own = fn.own(i);
-      for (int k = 0; k < s.count; ++k) {
-        const Index j_begin = (k == 0 && s.first_is_own) ? i + 1 : s.ranges[k].begin;
-        kept += fn.candidates(own, i, pos, j_begin, s.ranges[k].end, r2max);
-      }
-      fn.flush(own, i);
+  for (Index i = grid.begin(s.a); i < grid.end(s.a); ++i) {
+    auto own = fn.own(i);
+    for (int k = 0; k < s.count; ++k) {
+      ParticleRange r;
+      if (whole_row(grid, s, k, i, r)) kept += fn.candidates(own, i, pos, r.begin, r.end, r2max);
     }
+    fn.flush(own, i);
   }
   return kept;
 }
@@ -204,22 +248,22 @@ struct AsBatched {
   void operator()(Own& o, Index i, const BatchedPair<D>& p) const { fn(o, i, p.j, p.xij, p.r2); }
 };
 
-// Runs base_fn(base) for every base cell, slab by slab, the slabs of one parity in parallel.
+// Runs cell_fn(cell) for every cell, slab by slab, the slabs of one parity in parallel.
 // Static blocks of slabs, not dynamic chunks: neighbouring chunks on different threads write
 // adjacent cells, whose particles share cache lines (dynamic(8) over C08 colours ran slower
 // on 2 threads than on 1, perf/RESULTS.md). The implicit barrier at the end of the loop
 // separates the parities.
-template <int D, class BaseFn>
-void for_each_base_by_slabs(const IVec<D>& dims, BaseFn& base_fn) {
+template <int D, class CellFn>
+void for_each_cell_by_slabs(const IVec<D>& dims, CellFn& cell_fn) {
   using Slabs = SlabSchedule<D>;
-  const Index per_slab = Slabs::bases_per_slab(dims);
+  const Index per_slab = Slabs::cells_per_slab(dims);
   for (int parity = 0; parity < Slabs::parity_count; ++parity) {
     const Index slabs = Slabs::slabs_of_parity(dims, parity);
 #pragma omp for schedule(static)
     for (Index j = 0; j < slabs; ++j) {
       const Index slab = Slabs::slab(parity, j);
       for (Index k = 0; k < per_slab; ++k)
-        base_fn(Slabs::base(dims, slab, k));
+        cell_fn(Slabs::cell(dims, slab, k));
     }
   }
 }
@@ -231,28 +275,28 @@ std::size_t for_each_pair(const CellGrid<D>& grid, const PositionView<D>& pos, R
                           PairFn&& fn) {
   const Real r2max = radius * radius;
   const IVec<D> dims = grid.dims();
-  // pairs_of_base(base) for every base, with one per thread, made by make_pairs_of_base().
-  const auto traverse = [&](auto make_pairs_of_base) {
+  // pairs_of_cell(cell) for every cell, with one per thread, made by make_pairs_of_cell().
+  const auto traverse = [&](auto make_pairs_of_cell) {
     std::size_t pairs = 0;
 #pragma omp parallel reduction(+ : pairs)
     {
-      auto pairs_of_base = make_pairs_of_base();
-      auto base_fn = [&](const IVec<D>& base) { pairs += pairs_of_base(base); };
-      detail::for_each_base_by_slabs(dims, base_fn);
+      auto pairs_of_cell = make_pairs_of_cell();
+      auto cell_fn = [&](const IVec<D>& cell) { pairs += pairs_of_cell(cell); };
+      detail::for_each_cell_by_slabs(dims, cell_fn);
     }
     return pairs;
   };
   const auto batched = [&](auto& batched_fn) {
     return traverse([&] {
-      return [&, room = detail::BatchRoom<D>{}](const IVec<D>& base) mutable {
-        return detail::batched_pairs_of_base(grid, pos, base, r2max, batched_fn, room);
+      return [&, room = detail::BatchRoom<D>{}](const IVec<D>& cell) mutable {
+        return detail::batched_pairs_of_cell(grid, pos, cell, r2max, batched_fn, room);
       };
     });
   };
   if constexpr (CandidateRangeFn<std::decay_t<PairFn>, D>) {
     return traverse([&] {
-      return [&](const IVec<D>& base) {
-        return detail::candidate_ranges_of_base(grid, pos, base, r2max, fn);
+      return [&](const IVec<D>& cell) {
+        return detail::candidate_ranges_of_cell(grid, pos, cell, r2max, fn);
       };
     });
   } else if constexpr (BatchedPairFn<std::decay_t<PairFn>, D>) {

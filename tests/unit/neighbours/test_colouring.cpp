@@ -1,9 +1,10 @@
-// The C08 cell pairs scheduled in slabs: two slabs of one parity never write a common cell
-// (they run on different threads), every base is visited once, and every pair of neighbouring
-// cells is handled exactly once. Checked exhaustively over several grid shapes.
+// The half stencil by rows scheduled in slabs: two slabs of one parity never write a common
+// cell (they run on different threads), every cell is a source once, and every pair of
+// neighbouring cells is handled exactly once. Checked exhaustively over several grid shapes.
 #include <catch2/catch.hpp>
 #include <map>
 #include <set>
+#include <vector>
 
 #include "engine/neighbours/colouring.hpp"
 
@@ -29,20 +30,28 @@ void check_grid(const IVec<D>& dims) {
   INFO("grid " << dims.transpose());
   std::map<std::pair<Index, Index>, int> visits;  // unordered cell pair -> times handled
   using Slabs = SlabSchedule<D>;
-  std::set<Index> bases_seen;
+  std::set<Index> sources_seen;
   for (int parity = 0; parity < Slabs::parity_count; ++parity) {
     std::map<Index, Index> writer;  // cell -> the slab of this parity that writes it
     for (Index j = 0; j < Slabs::slabs_of_parity(dims, parity); ++j) {
       const Index slab = Slabs::slab(parity, j);
       REQUIRE(slab % 2 == parity);
-      for (Index k = 0; k < Slabs::bases_per_slab(dims); ++k) {
-        const IVec<D> base = Slabs::base(dims, slab, k);
-        REQUIRE(inside<D>(base, dims));
-        REQUIRE(bases_seen.insert(linear<D>(base, dims)).second);
-        for (const auto& [s, t] : C08<D>::cell_pairs) {
-          const IVec<D> a = base + C08<D>::corner(s);
-          const IVec<D> b = base + C08<D>::corner(t);
-          if (!inside<D>(a, dims) || !inside<D>(b, dims)) continue;
+      for (Index k = 0; k < Slabs::cells_per_slab(dims); ++k) {
+        const IVec<D> a = Slabs::cell(dims, slab, k);
+        REQUIRE(inside<D>(a, dims));
+        REQUIRE(sources_seen.insert(linear<D>(a, dims)).second);
+        // The own row (a and a + x), then the other rows, three cells along x each.
+        std::vector<IVec<D>> partners{a, a + IVec<D>::Unit(0)};
+        for (const auto& offset : HalfRows<D>::offsets)
+          for (int along = -1; along <= 1; ++along) {
+            IVec<D> b = a;
+            b[0] += along;
+            for (int d = 1; d < D; ++d)
+              b[d] += offset[d - 1];
+            partners.push_back(b);
+          }
+        for (const IVec<D>& b : partners) {
+          if (!inside<D>(b, dims)) continue;
           const Index la = linear<D>(a, dims), lb = linear<D>(b, dims);
           ++visits[{std::min(la, lb), std::max(la, lb)}];
           for (Index cell : {la, lb}) {
@@ -54,7 +63,7 @@ void check_grid(const IVec<D>& dims) {
       }
     }
   }
-  REQUIRE(static_cast<Index>(bases_seen.size()) == dims.prod());
+  REQUIRE(static_cast<Index>(sources_seen.size()) == dims.prod());
   // Every neighbouring (3^D stencil) cell pair, self pairs included, exactly once.
   Index expected_pairs = 0;
   for (Index c = 0; c < dims.prod(); ++c) {
@@ -84,20 +93,21 @@ void check_grid(const IVec<D>& dims) {
 
 }  // namespace
 
-TEST_CASE("C08 pairs in slabs in 2D", "[neighbours][colouring]") {
+TEST_CASE("half rows in slabs in 2D", "[neighbours][colouring]") {
   for (Index nx : {1, 2, 3, 4, 7})
     for (Index ny : {1, 2, 5, 6})
       check_grid<2>(IVec<2>(nx, ny));
 }
 
-TEST_CASE("C08 pairs in slabs in 3D", "[neighbours][colouring]") {
+TEST_CASE("half rows in slabs in 3D", "[neighbours][colouring]") {
   for (Index nx : {1, 2, 3, 5})
     for (Index ny : {1, 4})
       for (Index nz : {1, 2, 3})
         check_grid<3>(IVec<3>(nx, ny, nz));
 }
 
-TEST_CASE("C08 has 5 cell pairs per base in 2D, 14 in 3D", "[neighbours][colouring]") {
-  STATIC_REQUIRE(C08<2>::cell_pairs.size() == 5);
-  STATIC_REQUIRE(C08<3>::cell_pairs.size() == 14);
+TEST_CASE("half rows: 5 cell pairs per cell in 2D, 14 in 3D", "[neighbours][colouring]") {
+  // The own cell, a + x and three cells per other row: (3^D + 1) / 2.
+  STATIC_REQUIRE(2 + 3 * HalfRows<2>::count == 5);
+  STATIC_REQUIRE(2 + 3 * HalfRows<3>::count == 14);
 }

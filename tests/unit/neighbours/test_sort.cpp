@@ -55,7 +55,7 @@ TEMPLATE_TEST_CASE_SIG("sorted results do not depend on the input order", "[neig
   }
 }
 
-TEST_CASE("the sort keeps each particle's fields together and groups cells by id",
+TEST_CASE("the sort keeps each particle's fields together and groups columns by id",
           "[neighbours][sort]") {
   ParticleStore<2> store = shuffled(test::uniform_random<2>(500, 1.0, 29), 5);
   store.enable(Field::energy);
@@ -74,11 +74,22 @@ TEST_CASE("the sort keeps each particle's fields together and groups cells by id
     ++seen[ids[i]];
   }
   REQUIRE(std::all_of(seen.begin(), seen.end(), [](Index c) { return c == 1; }));
-  for (Index c = 0; c < grid.cell_count(); ++c)
-    for (Index i = grid.begin(c); i < grid.end(c); ++i) {
-      REQUIRE(grid.linear(grid.coords_of(store.position_of(i))) == c);
-      if (i > grid.begin(c)) REQUIRE(ids[i - 1] < ids[i]);
+  constexpr int n = CellGrid<2>::kColumnsPerCell;
+  for (Index c = 0; c < grid.cell_count(); ++c) {
+    const IVec<2> coords = grid.cell_coords(c);
+    const Index row = grid.linear(IVec<2>(0, coords[1])) * n;
+    REQUIRE(grid.column_begin(row + coords[0] * n) == grid.begin(c));
+    REQUIRE(grid.column_end(row + coords[0] * n + n - 1) == grid.end(c));
+    for (int k = 0; k < n; ++k) {
+      const Index column = coords[0] * n + k;
+      for (Index i = grid.column_begin(row + column); i < grid.column_end(row + column); ++i) {
+        const Vec<2> x = store.position_of(i);
+        REQUIRE(grid.linear(grid.coords_of(x)) == c);
+        REQUIRE(grid.column_of(x[0]) == column);
+        if (i > grid.column_begin(row + column)) REQUIRE(ids[i - 1] < ids[i]);
+      }
     }
+  }
 }
 
 TEST_CASE("removing particles keeps the others and their ids", "[particles][sort]") {

@@ -105,12 +105,12 @@ void CellGrid<D>::sort(ParticleStore<D>& store, const PositionView<D>& keys) {
   for (Index c = 0; c < columns; ++c)
     column_start_[c + 1] += column_start_[c];
   new_to_old_.resize(n);
-  // Within a cell the particles stay in the order of their ids, whatever order they arrived in:
-  // the lattice order they were made in, so that a particle's partners come in the same
+  // Within a column the particles stay in the order of their ids, whatever order they arrived
+  // in: the lattice order they were made in, so that a particle's partners come in the same
   // spatial pattern step after step and the pair loop's distance and approach branches keep
   // predicting well (with the order of arrival they did not: the pair phase grew from 6.0 to
   // 8.2 ms a step over the pit run, perf/RESULTS.md). Between two steps few particles change
-  // cells, often none: then the order is already right and the fields are not moved.
+  // columns, often none: then the order is already right and the fields are not moved.
   const auto id = store.integer(Field::id);
   const auto before = [&](Index a, Index b) {
     return column_index_[a] < column_index_[b] ||

@@ -15,14 +15,18 @@
 // that tests its candidates itself (CandidateRangeFn), which gets the whole rows of cells
 // instead, in the same order. So no functor may move particles.
 // It returns the number of pairs within the support it found (for a functor called pair by
-// pair, the number of calls).
+// pair, the number of calls). The positions must be those the grid was sorted by: the
+// gathering cuts the rows to their reach. for_each_pair_moved, at the end, takes particles
+// that have moved since.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <vector>
 
+#include "engine/core/parallel.hpp"
 #include "engine/neighbours/cell_grid.hpp"
 #include "engine/neighbours/colouring.hpp"
 #include "engine/neighbours/pair_functor.hpp"
@@ -140,10 +144,13 @@ inline bool row_within_reach(const CellGrid<D>& grid, const SourceRows<D>& s, in
   return out.begin < out.end;
 }
 
-// The pad of row_within_reach: a billionth of a cell.
+// The pad of row_within_reach: a billionth of a cell, and enough for the rounding of the
+// bounds and of x_i +- reach at the grid's largest coordinates (in float, or far from 0).
 template <int D>
 inline Real row_pad(const CellGrid<D>& grid) {
-  return 1e-9 * grid.cell_size();
+  const Real farthest = grid.origin().cwiseAbs().maxCoeff() +
+                        static_cast<Real>(grid.dims().maxCoeff()) * grid.cell_size();
+  return Real(1e-9) * grid.cell_size() + 16 * std::numeric_limits<Real>::epsilon() * farthest;
 }
 
 // Thread-private room of the batched traversal.
@@ -306,6 +313,23 @@ std::size_t for_each_pair(const CellGrid<D>& grid, const PositionView<D>& pos, R
     detail::AsBatched<D, std::remove_reference_t<decltype(acc)>> as_batched{acc};
     return batched(as_batched);
   }
+}
+
+// for_each_pair for particles that have moved since the grid was sorted (by `keys`): fn(i, j,
+// x_ij, r2) for the pairs closer than `radius` at the positions `now`. The search runs on the
+// keys with its radius widened by twice the farthest any particle has moved, at most the
+// cell size: the caller makes sure no particle moved further than (cell size - radius) / 2.
+template <int D, class PairFn>
+void for_each_pair_moved(const CellGrid<D>& grid, const PositionView<D>& keys,
+                         const PositionView<D>& now, Real radius, PairFn&& fn) {
+  const Real moved = max_over_particles(
+      now.size, [&](Index i) { return (now[i] - keys[i]).norm(); }, Real(0));
+  const Real search = std::min(radius + 2 * moved, grid.cell_size());
+  for_each_pair(grid, keys, search, [&](Index i, Index j, const Vec<D>&, Real) {
+    const Vec<D> xij = now[i] - now[j];
+    const Real r2 = xij.squaredNorm();
+    if (r2 < radius * radius) fn(i, j, xij, r2);
+  });
 }
 
 }  // namespace iksph

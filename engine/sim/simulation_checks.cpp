@@ -54,8 +54,9 @@ void Simulation<D>::check_motion(Real dt) const {
   throw NumericalFault(msg.str());
 }
 
-// Pairs closer than overlap_fraction h, found through the step's cell grid (built on the
-// mid-step positions, which differ from the current ones by far less than h).
+// Pairs closer than overlap_fraction h, found through the step's cell grid, which was sorted
+// by the mid-step positions: a particle is now at most half a step's move from there, under
+// checks.max_move (1 h by default; check_motion has stopped the run beyond it).
 template <int D>
 void Simulation<D>::check_overlap() {
   const Real limit = parameters_.checks.overlap_fraction * kernel_.h();
@@ -72,14 +73,16 @@ void Simulation<D>::check_overlap() {
     if (!eta) return true;
     return pairwise ? eta[i] != 0 && eta[j] != 0 : eta[i] != 0 || eta[j] != 0;
   };
-  PositionView<D> positions(store_);
-  for_each_pair(grid_, positions, limit, [&](Index i, Index j, const Vec<D>&, Real r2) {
-    if (role[i] == fixed && role[j] == fixed) return;  // never moved: laid apart
-    if (!interact(i, j)) return;
-    const Real r = std::sqrt(r2);
-    if (r < closest[i]) closest[i] = r, partner[i] = j;
-    if (r < closest[j]) closest[j] = r, partner[j] = i;
-  });
+  const PositionView<D> now(store_);
+  for_each_pair_moved(grid_, mid_step_positions(), now, limit,
+                      [&](Index i, Index j, const Vec<D>&, Real r2) {
+                        if (role[i] == fixed && role[j] == fixed)
+                          return;  // never moved: laid apart
+                        if (!interact(i, j)) return;
+                        const Real r = std::sqrt(r2);
+                        if (r < closest[i]) closest[i] = r, partner[i] = j;
+                        if (r < closest[j]) closest[j] = r, partner[j] = i;
+                      });
   const auto ids = store_.integer(Field::id);
   Index worst = -1;
   for (Index i = 0; i < store_.size(); ++i)

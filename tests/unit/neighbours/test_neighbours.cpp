@@ -14,9 +14,9 @@ using NeighbourLists = std::vector<std::vector<Index>>;  // by particle id, sort
 
 template <int D>
 NeighbourLists lists_from_cells(ParticleStore<D>& store, Real radius,
-                                const std::optional<Box<D>>& core = std::nullopt) {
+                                const std::optional<Box<D>>& core, Real cell_size) {
   CellGrid<D> grid;
-  grid.fit(store, radius, core);
+  grid.fit(store, cell_size, core);
   grid.sort(store);
   const auto ids = store.integer(Field::id);
   NeighbourLists by_index(store.size());
@@ -49,9 +49,10 @@ NeighbourLists lists_brute_force(const ParticleStore<D>& store, Real radius) {
 
 template <int D>
 void require_same_pairs(ParticleStore<D> store, Real radius,
-                        const std::optional<Box<D>>& core = std::nullopt) {
+                        const std::optional<Box<D>>& core = std::nullopt, Real cell_size = 0) {
   const NeighbourLists expected = lists_brute_force(store, radius);
-  const NeighbourLists found = lists_from_cells(store, radius, core);
+  const NeighbourLists found =
+      lists_from_cells(store, radius, core, cell_size > 0 ? cell_size : radius);
   REQUIRE(found.size() == expected.size());
   for (std::size_t k = 0; k < found.size(); ++k) {
     INFO("particle id " << k);
@@ -81,6 +82,15 @@ TEMPLATE_TEST_CASE_SIG("cell pairs equal brute force", "[neighbours]", ((int D),
     // Spacing radius/2 puts particles exactly on cell faces, edges and corners, and pairs at
     // exactly the support radius, which both searches must exclude alike.
     require_same_pairs(test::lattice<D>(n, radius / 2), radius);
+  }
+  SECTION("cells wider than the support, far from the origin") {
+    // Rows beyond the support across x are skipped and rows cut to fewer columns; a lattice
+    // 1e6 m out makes the rounding of the columns' bounds larger than a billionth of a cell.
+    ParticleStore<D> store = test::lattice<D>(n, dx, 0.3, 7);
+    auto x = store.real(Field::position, 0);
+    for (Index i = 0; i < store.size(); ++i)
+      x[i] += 1e6;
+    require_same_pairs<D>(std::move(store), radius, std::nullopt, 1.7 * radius);
   }
   SECTION("one particle") {
     require_same_pairs(test::lattice<D>(1, dx), radius);

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include "engine/neighbours/brute_force.hpp"
@@ -143,6 +144,44 @@ TEMPLATE_TEST_CASE_SIG("each pair is visited exactly once", "[neighbours][pairs]
   // The same partners for every particle, none twice: every pair once, seen from both ends.
   for (Index i = 0; i < store.size(); ++i)
     REQUIRE(coloured[i] == brute[i]);
+}
+
+TEMPLATE_TEST_CASE_SIG("pairs of particles moved since the sort equal brute force",
+                       "[neighbours][pairs]", ((int D), D), 2, 3) {
+  // The overlap check's search (Simulation::check_overlap): a radius of a fifth of the cells,
+  // the particles moved by up to 0.35 of a cell since the sort, across columns and rows.
+  // for_each_pair on the moved positions themselves loses pairs here (the rows are cut to
+  // the reach of the positions the grid was sorted by).
+  const Real cell = 0.26, radius = 0.05;
+  ParticleStore<D> keys = test::lattice<D>(D == 2 ? 30 : 10, 0.1, 0.2, 23);
+  CellGrid<D> grid;
+  grid.fit(keys, cell, std::nullopt);
+  grid.sort(keys);
+  ParticleStore<D> moved = keys;
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<Real> step(-0.35 * cell / std::sqrt(Real(D)),
+                                            0.35 * cell / std::sqrt(Real(D)));
+  for (int d = 0; d < D; ++d)
+    for (Real& x : moved.real(Field::position, d))
+      x += step(rng);
+  using Partners = std::vector<std::vector<Index>>;
+  const auto record = [](Partners& partners) {
+    return [&partners](Index i, Index j, const Vec<D>&, Real) {
+      partners[i].push_back(j);
+      partners[j].push_back(i);
+    };
+  };
+  Partners brute(keys.size()), found(keys.size());
+  for_each_pair_brute_force(PositionView<D>(moved), radius, record(brute));
+  for_each_pair_moved(grid, PositionView<D>(keys), PositionView<D>(moved), radius, record(found));
+  std::size_t brute_pairs = 0;
+  for (Index i = 0; i < keys.size(); ++i) {
+    std::sort(brute[i].begin(), brute[i].end());
+    std::sort(found[i].begin(), found[i].end());
+    brute_pairs += brute[i].size();
+    REQUIRE(found[i] == brute[i]);  // also catches a pair visited twice
+  }
+  REQUIRE(brute_pairs / 2 > 20);  // enough close pairs to lose some
 }
 
 TEST_CASE("the vector distance test keeps what the scalar one keeps, in order, to the bit",

@@ -105,6 +105,19 @@ void check_pair_loop(ParticleStore<D> store, Real radius) {
 
 }  // namespace
 
+// Each particle's partners, as a traversal hands them over: its functor may write both i and
+// j (no other thread holds either).
+namespace test_partners {
+using Partners = std::vector<std::vector<Index>>;
+template <int D>
+auto record(Partners& partners) {
+  return [&partners](Index i, Index j, const Vec<D>&, Real) {
+    partners[i].push_back(j);
+    partners[j].push_back(i);
+  };
+}
+}  // namespace test_partners
+
 TEMPLATE_TEST_CASE_SIG("coloured pair loop is thread-count independent", "[neighbours][pairs]",
                        ((int D), D), 2, 3) {
   const Real dx = 0.1;
@@ -121,17 +134,11 @@ TEMPLATE_TEST_CASE_SIG("each pair is visited exactly once", "[neighbours][pairs]
   grid.fit(store, radius, std::nullopt);
   grid.sort(store);
   // Each particle's partners, as the traversal hands them over and as the O(N^2) reference
-  // finds them. The traversal's functor may write both i and j (no other thread holds either).
-  using Partners = std::vector<std::vector<Index>>;
-  const auto record = [](Partners& partners) {
-    return [&partners](Index i, Index j, const Vec<D>&, Real) {
-      partners[i].push_back(j);
-      partners[j].push_back(i);
-    };
-  };
-  Partners brute(store.size()), coloured(store.size());
-  for_each_pair_brute_force(PositionView<D>(store), radius, record(brute));
-  const std::size_t calls = for_each_pair(grid, PositionView<D>(store), radius, record(coloured));
+  // finds them.
+  test_partners::Partners brute(store.size()), coloured(store.size());
+  for_each_pair_brute_force(PositionView<D>(store), radius, test_partners::record<D>(brute));
+  const std::size_t calls =
+      for_each_pair(grid, PositionView<D>(store), radius, test_partners::record<D>(coloured));
   std::size_t brute_pairs = 0;
   for (Index i = 0; i < store.size(); ++i) {
     std::sort(brute[i].begin(), brute[i].end());
@@ -164,16 +171,10 @@ TEMPLATE_TEST_CASE_SIG("pairs of particles moved since the sort equal brute forc
   for (int d = 0; d < D; ++d)
     for (Real& x : moved.real(Field::position, d))
       x += step(rng);
-  using Partners = std::vector<std::vector<Index>>;
-  const auto record = [](Partners& partners) {
-    return [&partners](Index i, Index j, const Vec<D>&, Real) {
-      partners[i].push_back(j);
-      partners[j].push_back(i);
-    };
-  };
-  Partners brute(keys.size()), found(keys.size());
-  for_each_pair_brute_force(PositionView<D>(moved), radius, record(brute));
-  for_each_pair_moved(grid, PositionView<D>(keys), PositionView<D>(moved), radius, record(found));
+  test_partners::Partners brute(keys.size()), found(keys.size());
+  for_each_pair_brute_force(PositionView<D>(moved), radius, test_partners::record<D>(brute));
+  for_each_pair_moved(grid, PositionView<D>(keys), PositionView<D>(moved), radius,
+                      test_partners::record<D>(found));
   std::size_t brute_pairs = 0;
   for (Index i = 0; i < keys.size(); ++i) {
     std::sort(brute[i].begin(), brute[i].end());

@@ -1,9 +1,10 @@
 // Linked cells: a regular grid of cells at least as wide as the kernel support, with the
 // particles sorted so that each cell's particles are contiguous (begin(c) .. end(c)).
 // Each cell is cut along x into kColumnsPerCell columns, and a cell's particles are sorted by
-// column (then by id), so that the pair loop can cut a row of cells to the columns within
-// reach of a particle (pair_loop.hpp): a ball fills a third of its 3^D cells in 2D and a
-// sixth in 3D, and most candidates of whole cells are too far away in x.
+// column (then by id), so that the pair loop's gathering can cut a row of cells to the
+// columns within reach of a particle (pair_loop.hpp): a ball fills a third of its 3^D cells
+// in 2D and a sixth in 3D. The vector lanes take rows whole but gain from the column order
+// (perf/RESULTS.md, "Rows of cells").
 #pragma once
 
 #include <algorithm>

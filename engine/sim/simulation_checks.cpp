@@ -73,16 +73,14 @@ void Simulation<D>::check_overlap() {
     if (!eta) return true;
     return pairwise ? eta[i] != 0 && eta[j] != 0 : eta[i] != 0 || eta[j] != 0;
   };
-  const PositionView<D> now(store_);
-  for_each_pair_moved(grid_, mid_step_positions(), now, limit,
-                      [&](Index i, Index j, const Vec<D>&, Real r2) {
-                        if (role[i] == fixed && role[j] == fixed)
-                          return;  // never moved: laid apart
-                        if (!interact(i, j)) return;
-                        const Real r = std::sqrt(r2);
-                        if (r < closest[i]) closest[i] = r, partner[i] = j;
-                        if (r < closest[j]) closest[j] = r, partner[j] = i;
-                      });
+  const auto note_pair = [&](Index i, Index j, const Vec<D>&, Real r2) {
+    if (role[i] == fixed && role[j] == fixed) return;  // never moved: laid apart
+    if (!interact(i, j)) return;
+    const Real r = std::sqrt(r2);
+    if (r < closest[i]) closest[i] = r, partner[i] = j;
+    if (r < closest[j]) closest[j] = r, partner[j] = i;
+  };
+  for_each_pair_moved(grid_, mid_step_positions(), PositionView<D>(store_), limit, note_pair);
   const auto ids = store_.integer(Field::id);
   Index worst = -1;
   for (Index i = 0; i < store_.size(); ++i)

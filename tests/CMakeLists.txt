@@ -92,10 +92,13 @@ set_tests_properties(pit_findings PROPERTIES LABELS cases)
 add_test(NAME column_collapse
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_column_collapse.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(column_collapse PROPERTIES LABELS verification SKIP_RETURN_CODE 77)
-# a = 0.5 at dx = 0.83 mm, where the run-out is resolved: a long check.
+# a = 0.5 at dx = 0.83 mm, where the run-out is resolved, and a = 1 there: long checks.
 add_test(NAME column_collapse_fine
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_column_collapse_fine.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(column_collapse_fine PROPERTIES LABELS long)
+add_test(NAME column_collapse_fine_a1
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_column_collapse_fine.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR} 1)
+set_tests_properties(column_collapse_fine_a1 PROPERTIES LABELS long)
 # The slow undrained cut against limit analysis (issue 18), about 11 s.
 add_test(NAME undrained_cut
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_undrained_cut.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})

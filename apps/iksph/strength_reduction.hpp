@@ -71,6 +71,12 @@ inline std::vector<std::string> strength_overrides(const Scene& scene, double fa
     if (psi > 0) set(*m, "dilatancy_angle", reduced_angle(psi));
     const double tensile = m->parameter("tensile_strength");
     if (std::isfinite(tensile)) set(*m, "tensile_strength", tensile / factor);
+    // A softening soil's residual strength is reduced with its peak (Softening).
+    const double residual_c = m->parameter("residual_cohesion");
+    if (std::isfinite(residual_c)) set(*m, "residual_cohesion", residual_c / factor);
+    const double residual_phi = m->parameter("residual_friction_angle");
+    if (std::isfinite(residual_phi))
+      set(*m, "residual_friction_angle", reduced_angle(residual_phi));
   }
   return out;
 }

@@ -17,10 +17,13 @@
 // limit state has s_zz = 0, where (s1 - s3)/2 = k_c - 3 alpha (s1 + s3)/2: for phi = 30
 // degrees 0.832 c - 0.480 (s1 + s3)/2, against Mohr-Coulomb's 0.866 c - 0.5 (s1 + s3)/2.
 // The accumulated plastic shear strain gamma_p grows by (sqrt(J2_trial) - sqrt(J2)) / G.
+// With residual values (plastic_keys.hpp, Softening) the constants are those of c and phi at
+// the particle's gamma_p, explicit in it.
 #pragma once
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "engine/materials/linear_elastic.hpp"
 #include "engine/materials/plastic_keys.hpp"
@@ -29,8 +32,8 @@
 namespace iksph {
 
 inline constexpr KeySpec kDruckerPragerKeys[] = {
-    kElasticKeys[0],         kElasticKeys[1],         kPlasticStrengthKeys[0],
-    kPlasticStrengthKeys[1], kPlasticStrengthKeys[2],
+    kElasticKeys[0],         kElasticKeys[1],   kPlasticStrengthKeys[0], kPlasticStrengthKeys[1],
+    kPlasticStrengthKeys[2], kSofteningKeys[0], kSofteningKeys[1],       kSofteningKeys[2],
 };
 
 class DruckerPrager {
@@ -38,9 +41,9 @@ class DruckerPrager {
   static constexpr ModelInfo info{
       .name = "drucker_prager",
       .help =
-          "elastic-perfectly-plastic Drucker-Prager (Bui et al. 2008's plane-strain fit), "
-          "tension cracking at the apex, the stress-scaling return, dilatancy psi; writes "
-          "`plastic_shear_strain`",
+          "elasto-plastic Drucker-Prager (Bui et al. 2008's plane-strain fit), tension "
+          "cracking at the apex, the stress-scaling return, dilatancy psi; perfectly plastic or "
+          "softening c and phi to residual values; writes `plastic_shear_strain`",
       .keys = kDruckerPragerKeys,
       .fields = {},
       .state = kPlasticShearStrain,
@@ -48,28 +51,41 @@ class DruckerPrager {
       .phase = Phase::plasticity,
   };
 
-  explicit DruckerPrager(const Material& m) : elastic_(logarithmic(linear_elastic_response(m))) {
+  // The cone of one strength.
+  struct Cone {
+    Real alpha = 0, k_c = 0, alpha_psi = 0;
+    // The apex as a pressure, I1 = k_c / alpha (tension).
+    Real apex_pressure() const { return -k_c / (3 * alpha); }
+  };
+
+  explicit DruckerPrager(const Material& m)
+      : elastic_(logarithmic(linear_elastic_response(m))), softening_(Softening::of(m)) {
     const FrictionAngles angles = friction_angles(m);
-    const Real t = std::tan(angles.friction * std::numbers::pi / 180);
-    alpha_ = fitted_alpha(angles.friction);
-    k_c_ = 3 * m.parameter("cohesion") / std::sqrt(9 + 12 * t * t);
-    alpha_psi_ = fitted_alpha(angles.dilatancy);
+    cone_ = cone_of({m.parameter("cohesion"), angles.friction, angles.dilatancy});
   }
   ElasticResponse elastic() const { return elastic_; }
-  Real alpha() const { return alpha_; }
-  Real k_c() const { return k_c_; }
-  Real alpha_psi() const { return alpha_psi_; }
-  // The cone's apex as a pressure, I1 = k_c / alpha (tension).
-  Real apex_pressure() const { return -k_c_ / (3 * alpha_); }
+  Real alpha() const { return cone_.alpha; }
+  Real k_c() const { return cone_.k_c; }
+  Real alpha_psi() const { return cone_.alpha_psi; }
+  Real apex_pressure() const { return cone_.apex_pressure(); }
+  const std::optional<Softening>& softening() const { return softening_; }
+  // The cone at a strength: Bui et al.'s fit.
+  static Cone cone_of(const PlasticStrength& strength) {
+    const Real t = std::tan(strength.friction * std::numbers::pi / 180);
+    return {fitted_alpha(strength.friction), 3 * strength.cohesion / std::sqrt(9 + 12 * t * t),
+            fitted_alpha(strength.dilatancy)};
+  }
 
   template <int D>
   void update(const StressUpdate<D>& s, Index i) const {
     if (!returns_role(s.role[i])) return;
+    const Real kappa = softening_ ? s.model_state[0][i] : 0;
+    const Cone cone = kappa > 0 ? cone_of(softening_->at(kappa)) : cone_;
     Real p = s.pressure(i, elastic_);
-    Real capacity = k_c_ + alpha_ * 3 * p;  // k_c - alpha I1, I1 = -3 p
-    if (capacity < 0) {                     // beyond the apex: the mean stress to the apex
-      s.pressure_shift[i] += apex_pressure() - p;
-      p = apex_pressure();
+    Real capacity = cone.k_c + cone.alpha * 3 * p;  // k_c - alpha I1, I1 = -3 p
+    if (capacity < 0) {                             // beyond the apex: the mean stress to the apex
+      s.pressure_shift[i] += cone.apex_pressure() - p;
+      p = cone.apex_pressure();
       capacity = 0;
     }
     Real tau[StressUpdate<D>::ND];
@@ -87,7 +103,7 @@ class DruckerPrager {
     constexpr Real kRoundOff = sizeof(Real) == sizeof(double) ? Real(1e-12) : Real(1e-4);
     if (radius <= capacity + kRoundOff * radius) return;
     // Beyond the apex the mean stress went to it above: no dilatant return from there.
-    if (alpha_psi_ > 0 && capacity > 0) capacity = dilate(s, i, p, radius, capacity);
+    if (cone.alpha_psi > 0 && capacity > 0) capacity = dilate(s, i, cone, p, radius, capacity);
     const Real scale = capacity / radius;
     for (int k = 0; k < StressUpdate<D>::ND; ++k)
       s.deviatoric_stress[k][i] = scale * tau[k];
@@ -98,14 +114,15 @@ class DruckerPrager {
   // The dilatant return of sqrt(J2) = radius to the cone: the mean stress moves by
   // 3 K alpha_psi dlambda (compression), the returned sqrt(J2), or 0 at the apex, is returned.
   template <int D>
-  Real dilate(const StressUpdate<D>& s, Index i, Real p, Real radius, Real capacity) const {
+  Real dilate(const StressUpdate<D>& s, Index i, const Cone& cone, Real p, Real radius,
+              Real capacity) const {
     const Real dlambda =
-        (radius - capacity) / (elastic_.shear + 9 * elastic_.bulk * alpha_ * alpha_psi_);
+        (radius - capacity) / (elastic_.shear + 9 * elastic_.bulk * cone.alpha * cone.alpha_psi);
     Real returned = radius - elastic_.shear * dlambda;
-    Real p_new = p + 3 * elastic_.bulk * alpha_psi_ * dlambda;
+    Real p_new = p + 3 * elastic_.bulk * cone.alpha_psi * dlambda;
     if (returned < 0) {  // past the axis: to the apex
       returned = 0;
-      p_new = apex_pressure();
+      p_new = cone.apex_pressure();
     }
     s.pressure_shift[i] += p_new - p;
     return returned;
@@ -118,7 +135,8 @@ class DruckerPrager {
   }
 
   ElasticResponse elastic_;
-  Real alpha_ = 0, k_c_ = 0, alpha_psi_ = 0;
+  std::optional<Softening> softening_;
+  Cone cone_;  // at the peak strength
 };
 
 }  // namespace iksph

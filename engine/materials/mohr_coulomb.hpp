@@ -18,6 +18,9 @@
 // Neto, Peric & Owen's (2008, 8.2) apex return does. The principal directions stay (isotropy). The
 // accumulated plastic shear strain grows by sqrt(2 e:e), e the deviator of the plastic strain
 // increment (drucker_prager's measure: (sqrt(J2_trial) - sqrt(J2)) / G for a deviatoric return).
+// With residual values (plastic_keys.hpp, Softening) c and phi fall linearly with that strain:
+// a yielding particle's surface is made at its own strain (the same planes, the sets' matrices
+// inverted when tried), explicit in the strain; without them nothing of this is done.
 #pragma once
 
 #include <Eigen/Eigenvalues>
@@ -28,6 +31,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "engine/core/error.hpp"
@@ -51,6 +55,9 @@ inline constexpr KeySpec kMohrCoulombKeys[] = {
      .help = "tension cut-off sigma_t on every principal stress",
      .lower = at_least(0),
      .default_note = "none (the Mohr-Coulomb surface alone, apex at c cot phi)"},
+    kSofteningKeys[0],
+    kSofteningKeys[1],
+    kSofteningKeys[2],
 };
 
 // The return in principal space, apart from the particles: what the element tests check. A
@@ -63,49 +70,68 @@ class BasicMohrCoulombReturn {
   static constexpr Scalar kNoCutOff = std::numeric_limits<Scalar>::infinity();
 
   BasicMohrCoulombReturn(Scalar cohesion, Scalar friction_deg, Scalar dilatancy_deg,
-                         Scalar tensile_strength, Scalar bulk, Scalar shear) {
-    const Scalar sin_phi = std::sin(friction_deg * std::numbers::pi / 180);
-    const Scalar sin_psi = std::sin(dilatancy_deg * std::numbers::pi / 180);
-    const Scalar cos_phi = std::sqrt(1 - sin_phi * sin_phi);
-    k_ = (1 + sin_phi) / (1 - sin_phi);
-    const Scalar m = (1 + sin_psi) / (1 - sin_psi);
-    sigma_c_ = 2 * cohesion * cos_phi / (1 - sin_phi);
-    planes_[0] = {Vec3(k_, 0, -1), Vec3(m, 0, -1), sigma_c_};  // the sextant's plane
-    planes_[1] = {Vec3(0, k_, -1), Vec3(0, m, -1), sigma_c_};  // beyond sigma_1 = sigma_2
-    planes_[2] = {Vec3(k_, -1, 0), Vec3(m, -1, 0), sigma_c_};  // beyond sigma_2 = sigma_3
-    count_ = 3;
-    apex_ = sin_phi > 0 ? cohesion * cos_phi / sin_phi : kNoCutOff;
-    if (tensile_strength < kNoCutOff) {
-      apex_ = std::min(apex_, tensile_strength);
-      for (int a = 0; a < 3; ++a)
-        planes_[3 + a] = {Vec3::Unit(a), Vec3::Unit(a), tensile_strength};
-      count_ = 6;
-    }
+                         Scalar tensile_strength, Scalar bulk, Scalar shear)
+      : tensile_strength_(tensile_strength), count_(tensile_strength < kNoCutOff ? 6 : 3) {
+    own_ = surface_at(cohesion, friction_deg, dilatancy_deg);
     const Scalar lame = bulk - Scalar(2) / 3 * shear;
     stiffness_ = lame * Mat3::Ones() + 2 * shear * Mat3::Identity();
     compliance_ = stiffness_.inverse();
-    strength_scale_ = std::max({sigma_c_, tensile_strength < kNoCutOff ? tensile_strength : 0,
-                                std::numeric_limits<Scalar>::min()});
     prepare_active_sets();
   }
 
-  Scalar k() const { return k_; }
+  struct Plane {
+    Vec3 normal, flow;
+    Scalar limit = 0;
+  };
+  // The planes at one strength: what softening changes. The cut-off, the stiffness and the
+  // sets a return may end on stay the material's.
+  struct Surface {
+    std::array<Plane, 6> planes{};
+    Scalar k = 1, sigma_c = 0, strength_scale = 0, apex = kNoCutOff;
+  };
+  // The surface of this material at another c, phi and psi (degrees).
+  Surface surface_at(Scalar cohesion, Scalar friction_deg, Scalar dilatancy_deg) const {
+    Surface f;
+    const Scalar sin_phi = std::sin(friction_deg * std::numbers::pi / 180);
+    const Scalar sin_psi = std::sin(dilatancy_deg * std::numbers::pi / 180);
+    const Scalar cos_phi = std::sqrt(1 - sin_phi * sin_phi);
+    f.k = (1 + sin_phi) / (1 - sin_phi);
+    const Scalar m = (1 + sin_psi) / (1 - sin_psi);
+    f.sigma_c = 2 * cohesion * cos_phi / (1 - sin_phi);
+    f.planes[0] = {Vec3(f.k, 0, -1), Vec3(m, 0, -1), f.sigma_c};  // the sextant's plane
+    f.planes[1] = {Vec3(0, f.k, -1), Vec3(0, m, -1), f.sigma_c};  // beyond sigma_1 = sigma_2
+    f.planes[2] = {Vec3(f.k, -1, 0), Vec3(m, -1, 0), f.sigma_c};  // beyond sigma_2 = sigma_3
+    f.apex = sin_phi > 0 ? cohesion * cos_phi / sin_phi : kNoCutOff;
+    if (count_ == 6) {
+      f.apex = std::min(f.apex, tensile_strength_);
+      for (int a = 0; a < 3; ++a)
+        f.planes[3 + a] = {Vec3::Unit(a), Vec3::Unit(a), tensile_strength_};
+    }
+    f.strength_scale = std::max(
+        {f.sigma_c, count_ == 6 ? tensile_strength_ : 0, std::numeric_limits<Scalar>::min()});
+    return f;
+  }
+  const Surface& surface() const { return own_; }
+
+  Scalar k() const { return own_.k; }
   // The hydrostatic corner of the admissible region: c cot phi, or sigma_t below it; none
   // (infinite) for phi = 0 without a cut-off.
-  Scalar apex() const { return apex_; }
-  Scalar sigma_c() const { return sigma_c_; }
+  Scalar apex() const { return own_.apex; }
+  Scalar sigma_c() const { return own_.sigma_c; }
   int plane_count() const { return count_; }
   // n . sigma - limit of plane j: positive outside.
-  Scalar violation(int j, const Vec3& sigma) const {
-    return planes_[j].normal.dot(sigma) - planes_[j].limit;
+  Scalar violation(int j, const Vec3& sigma, const Surface& f) const {
+    return f.planes[j].normal.dot(sigma) - f.planes[j].limit;
   }
+  Scalar violation(int j, const Vec3& sigma) const { return violation(j, sigma, own_); }
   // The largest violation over the planes, relative to the stress's and strength's size.
-  Scalar worst_violation(const Vec3& sigma) const {
+  Scalar worst_violation(const Vec3& sigma, const Surface& f) const {
     Scalar worst = -std::numeric_limits<Scalar>::infinity();
     for (int j = 0; j < count_; ++j)
-      worst = std::max(worst, violation(j, sigma));
-    return worst / scale_of(sigma);
+      worst = std::max(worst, violation(j, sigma, f));
+    return worst / scale_of(sigma, f);
   }
+  Scalar worst_violation(const Vec3& sigma) const { return worst_violation(sigma, own_); }
 
   struct Outcome {
     bool plastic = false;
@@ -117,26 +143,46 @@ class BasicMohrCoulombReturn {
   // Whether sorted principal stresses lie on or inside every plane to round-off: elastic,
   // unchanged (a returned state recomputes to a few ulp of its surface and is not returned
   // again). Sorted, only the sextant's plane and sigma_1's cut-off can be the worst.
-  bool inside(const Vec3& sorted) const {
-    const Scalar tolerance = kInsideTolerance * scale_of(sorted);
-    return violation(0, sorted) <= tolerance && (count_ == 3 || violation(3, sorted) <= tolerance);
+  bool inside(const Vec3& sorted, const Surface& f) const {
+    const Scalar tolerance = kInsideTolerance * scale_of(sorted, f);
+    return violation(0, sorted, f) <= tolerance &&
+           (count_ == 3 || violation(3, sorted, f) <= tolerance);
   }
+  bool inside(const Vec3& sorted) const { return inside(sorted, own_); }
 
   // Returns sorted principal stresses (sigma_1 >= sigma_2 >= sigma_3) to the surface in place.
   Outcome apply(Vec3& sigma) const {
-    const Scalar scale = scale_of(sigma);
-    if (inside(sigma)) return {};
+    return apply_with(sigma, own_, [&](int k) { return &sets_[k].inverse; });
+  }
+  // The same to another surface of this material (surface_at): each set's matrix is inverted
+  // when the set is tried, as prepare_active_sets inverts it, so that at the material's own
+  // strength both give the same bits.
+  Outcome apply(Vec3& sigma, const Surface& f) const {
+    Mat3 inverse;
+    return apply_with(sigma, f, [&](int k) -> const Mat3* {
+      return invert_set(sets_[k], f, inverse) ? &inverse : nullptr;
+    });
+  }
+
+ private:
+  template <class InverseOf>
+  Outcome apply_with(Vec3& sigma, const Surface& f, InverseOf inverse_of) const {
+    const Scalar scale = scale_of(sigma, f);
+    if (inside(sigma, f)) return {};
     std::array<Scalar, 6> violations{};
     for (int j = 0; j < count_; ++j)
-      violations[j] = violation(j, sigma);
-    for (int k = 0; k < set_count_; ++k)
-      if (Vec3 returned; try_active_set(sets_[k], sigma, violations, scale, returned)) {
+      violations[j] = violation(j, sigma, f);
+    for (int k = 0; k < set_count_; ++k) {
+      const Mat3* inverse = inverse_of(k);
+      if (Vec3 returned;
+          inverse && try_active_set(sets_[k], *inverse, f, sigma, violations, scale, returned)) {
         Outcome o{true, compliance_ * (sigma - returned), sets_[k].mask, false};
         sigma = returned;
         return o;
       }
-    if (apex_ < kNoCutOff) {
-      const Vec3 returned = Vec3::Constant(apex_);
+    }
+    if (f.apex < kNoCutOff) {
+      const Vec3 returned = Vec3::Constant(f.apex);
       Outcome o{true, compliance_ * (sigma - returned), 0, true};
       sigma = returned;
       return o;
@@ -146,11 +192,6 @@ class BasicMohrCoulombReturn {
                         std::to_string(sigma[2]) + ") Pa to the surface");
   }
 
- private:
-  struct Plane {
-    Vec3 normal, flow;
-    Scalar limit = 0;
-  };
   // A set of planes taken as active, with the inverse of its matrix a_i . D b_j (a property of
   // the material, worked out once).
   struct ActiveSet {
@@ -170,46 +211,56 @@ class BasicMohrCoulombReturn {
   // (the three Mohr-Coulomb planes at phi = 0) left out. Solved in double whatever the
   // scalar: padded with the identity, a(r, c) of some 1e7 Pa leaves float's rank test (its
   // threshold eps x the largest pivot) calling the padding's 1 zero, and no set invertible.
+  // A softened surface keeps the sets of the peak's (invert_set refuses those singular at
+  // its strength: the three Mohr-Coulomb planes once phi reaches 0).
   void prepare_active_sets() {
-    const Eigen::Matrix3d stiffness = stiffness_.template cast<double>();
     for (int size = 1; size <= 3; ++size)
       for (int mask = 1; mask < (1 << count_); ++mask) {
         if (std::popcount(static_cast<unsigned>(mask)) != size || !meaningful(mask)) continue;
         ActiveSet set{mask, size};
         for (int j = 0, n = 0; j < count_; ++j)
           if (mask & (1 << j)) set.plane[n++] = j;
-        Eigen::Matrix3d a = Eigen::Matrix3d::Identity();
-        for (int r = 0; r < size; ++r)
-          for (int c = 0; c < size; ++c)
-            a(r, c) = planes_[set.plane[r]].normal.template cast<double>().dot(
-                stiffness * planes_[set.plane[c]].flow.template cast<double>());
-        const Eigen::FullPivLU<Eigen::Matrix3d> lu(a);
-        if (!lu.isInvertible()) continue;
-        set.inverse = lu.inverse().template cast<Scalar>();
+        if (!invert_set(set, own_, set.inverse)) continue;
         sets_[set_count_++] = set;
       }
   }
 
-  Scalar scale_of(const Vec3& sigma) const {
-    return std::max(sigma.cwiseAbs().maxCoeff(), strength_scale_);
+  // The inverse of the set's matrix a_i . D b_j at surface f; false where it is singular.
+  bool invert_set(const ActiveSet& set, const Surface& f, Mat3& inverse) const {
+    const Eigen::Matrix3d stiffness = stiffness_.template cast<double>();
+    Eigen::Matrix3d a = Eigen::Matrix3d::Identity();
+    for (int r = 0; r < set.size; ++r)
+      for (int c = 0; c < set.size; ++c)
+        a(r, c) = f.planes[set.plane[r]].normal.template cast<double>().dot(
+            stiffness * f.planes[set.plane[c]].flow.template cast<double>());
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(a);
+    if (!lu.isInvertible()) return false;
+    inverse = lu.inverse().template cast<Scalar>();
+    return true;
+  }
+
+  Scalar scale_of(const Vec3& sigma, const Surface& f) const {
+    return std::max(sigma.cwiseAbs().maxCoeff(), f.strength_scale);
   }
 
   // The planes of `set` all active: sigma = trial - D sum dlambda_j b_j with n_i . sigma =
   // limit_i. Accepted when every dlambda_j >= 0 and no plane is violated.
-  bool try_active_set(const ActiveSet& set, const Vec3& trial,
-                      const std::array<Scalar, 6>& violations, Scalar scale, Vec3& returned) const {
+  bool try_active_set(const ActiveSet& set, const Mat3& inverse, const Surface& f,
+                      const Vec3& trial, const std::array<Scalar, 6>& violations, Scalar scale,
+                      Vec3& returned) const {
     Vec3 rhs = Vec3::Zero();
     for (int r = 0; r < set.size; ++r)
       rhs[r] = violations[set.plane[r]];
-    const Vec3 dlambda = set.inverse * rhs;
+    const Vec3 dlambda = inverse * rhs;
     Vec3 flow = Vec3::Zero();
     for (int r = 0; r < set.size; ++r) {
       if (dlambda[r] < 0) return false;
-      flow += dlambda[r] * planes_[set.plane[r]].flow;
+      flow += dlambda[r] * f.planes[set.plane[r]].flow;
     }
     returned = trial - stiffness_ * flow;
     for (int j = 0; j < count_; ++j)
-      if (!(set.mask & (1 << j)) && violation(j, returned) > kAcceptTolerance * scale) return false;
+      if (!(set.mask & (1 << j)) && violation(j, returned, f) > kAcceptTolerance * scale)
+        return false;
     // Still sorted: the planes beyond the edges stand for the sextant's order only together
     // with the plane they meet, and a set of them alone can land in another sextant.
     const Scalar order_tolerance = kAcceptTolerance * scale;
@@ -227,11 +278,11 @@ class BasicMohrCoulombReturn {
     return true;
   }
 
-  std::array<Plane, 6> planes_{};
+  Scalar tensile_strength_ = kNoCutOff;
   int count_ = 3;
+  Surface own_;
   std::array<ActiveSet, 41> sets_{};  // at most C(6,1) + C(6,2) + C(6,3) sets
   int set_count_ = 0;
-  Scalar k_ = 1, sigma_c_ = 0, strength_scale_ = 0, apex_ = kNoCutOff;
   Mat3 stiffness_, compliance_;
 };
 
@@ -243,9 +294,9 @@ class MohrCoulomb {
   static constexpr ModelInfo info{
       .name = "mohr_coulomb",
       .help =
-          "elastic-perfectly-plastic Mohr-Coulomb with a tension cut-off and dilatancy psi, "
-          "returned in principal space (apex and edges included); writes "
-          "`plastic_shear_strain`",
+          "elasto-plastic Mohr-Coulomb with a tension cut-off and dilatancy psi, returned in "
+          "principal space (apex and edges included); perfectly plastic, or softening c and phi "
+          "with the plastic shear strain to residual values; writes `plastic_shear_strain`",
       .keys = kMohrCoulombKeys,
       .fields = {},
       .state = kPlasticShearStrain,
@@ -254,9 +305,13 @@ class MohrCoulomb {
   };
 
   explicit MohrCoulomb(const Material& m)
-      : elastic_(logarithmic(linear_elastic_response(m))), return_(surface_of(m, elastic_)) {}
+      : elastic_(logarithmic(linear_elastic_response(m))),
+        return_(surface_of(m, elastic_)),
+        softening_(Softening::of(m)),
+        residual_(softening_ ? return_at(m, softening_->residual()) : return_) {}
   ElasticResponse elastic() const { return elastic_; }
   const MohrCoulombReturn& surface() const { return return_; }
+  const std::optional<Softening>& softening() const { return softening_; }
 
   template <int D>
   void update(const StressUpdate<D>& s, Index i) const {
@@ -277,8 +332,10 @@ class MohrCoulomb {
     };
     sort_pair(0, 1), sort_pair(1, 2), sort_pair(0, 1);
     Vec3 sorted(principal_trial[order[0]], principal_trial[order[1]], principal_trial[order[2]]);
-    if (return_.inside(sorted)) return;
-    const MohrCoulombReturn::Outcome o = return_.apply(sorted);  // plastic: it was outside
+    const std::optional<MohrCoulombReturn::Outcome> returned_to =
+        softening_ ? softened_return(sorted, s.model_state[0][i]) : plain_return(sorted);
+    if (!returned_to) return;
+    const MohrCoulombReturn::Outcome& o = *returned_to;
     if constexpr (D == 2) frame = in_plane_frame(sigma);
     Vec3 principal;
     for (int k = 0; k < 3; ++k)
@@ -334,15 +391,43 @@ class MohrCoulomb {
   }
 
  private:
+  // Sorted principal stresses returned in place; none when they were inside.
+  std::optional<MohrCoulombReturn::Outcome> plain_return(Vec3& sorted) const {
+    if (return_.inside(sorted)) return std::nullopt;
+    return return_.apply(sorted);
+  }
+  // The same at the strength of plastic shear strain kappa: the peak's and the residual's
+  // returns are the material's, worked out once; between them the surface is made for the
+  // particle and its sets inverted as they are tried.
+  std::optional<MohrCoulombReturn::Outcome> softened_return(Vec3& sorted, Real kappa) const {
+    if (kappa <= 0) return plain_return(sorted);
+    if (kappa >= softening_->strain()) {
+      if (residual_.inside(sorted)) return std::nullopt;
+      return residual_.apply(sorted);
+    }
+    const PlasticStrength now = softening_->at(kappa);
+    const MohrCoulombReturn::Surface surface =
+        return_.surface_at(now.cohesion, now.friction, now.dilatancy);
+    if (return_.inside(sorted, surface)) return std::nullopt;
+    return return_.apply(sorted, surface);
+  }
+
   static MohrCoulombReturn surface_of(const Material& m, const ElasticResponse& e) {
     const FrictionAngles angles = friction_angles(m);
     return MohrCoulombReturn(m.parameter("cohesion"), angles.friction, angles.dilatancy,
                              m.parameter("tensile_strength", MohrCoulombReturn::kNoCutOff), e.bulk,
                              e.shear);
   }
+  MohrCoulombReturn return_at(const Material& m, const PlasticStrength& strength) const {
+    return MohrCoulombReturn(strength.cohesion, strength.friction, strength.dilatancy,
+                             m.parameter("tensile_strength", MohrCoulombReturn::kNoCutOff),
+                             elastic_.bulk, elastic_.shear);
+  }
 
   ElasticResponse elastic_;
   MohrCoulombReturn return_;
+  std::optional<Softening> softening_;
+  MohrCoulombReturn residual_;  // the return at the residual strength (the peak's without)
 };
 
 }  // namespace iksph

@@ -66,6 +66,16 @@ SceneBox read_box(const TomlReader& r, const KeySpec& k, int dim) {
   return SceneBox{std::move(lower), std::move(upper)};
 }
 
+// The plastic models' checks that span keys (psi against phi, the residual strength against
+// the peak), made here so that the message names the key's line.
+void check_across_keys(const TomlReader& r, const Material& m, const ModelInfo& model) {
+  if (declares(model.keys, "dilatancy_angle") && r.has("dilatancy_angle") &&
+      m.parameter("dilatancy_angle", 0) > m.parameter("friction_angle", 0))
+    r.fail("dilatancy_angle", "exceeds friction_angle (a soil dilates at most as much as it rubs)");
+  if (!declares(model.keys, "softening_strain")) return;
+  if (const auto p = Softening::problem(m); p && r.has(p->key)) r.fail(p->key, p->message);
+}
+
 Material read_material(const TomlReader& r) {
   Material m;
   m.name = r.string(key(kMaterialKeys, "name"));
@@ -100,6 +110,7 @@ Material read_material(const TomlReader& r) {
       r.fail(name, "unknown key; known here: " + key_names(kMaterialKeys) + ", " +
                        key_names(model->keys));
   }
+  check_across_keys(r, m, *model);
   return m;
 }
 

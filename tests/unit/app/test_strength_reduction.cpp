@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
 
 #include "apps/iksph/strength_reduction.hpp"
 #include "engine/core/error.hpp"
@@ -130,4 +131,22 @@ TEST_CASE("a resumed search goes on from the trials already judged", "[unit][app
   for (const auto& t : first.trials())
     resumed.record(t.factor, t.failed);
   CHECK(resumed.next(1) == first.next(1));
+}
+
+TEST_CASE("strength reduction divides a softening soil's residual strength by F too",
+          "[unit][app][safety]") {
+  std::string text = kScene;
+  const std::string at = "tensile_strength = 5e3\n";
+  text.replace(text.find(at), at.size(),
+               at + "residual_cohesion = 2e3\nresidual_friction_angle = 12.0\n"
+                    "softening_strain = 0.05\n");
+  const Scene scene = parse_scene_text(text, "slope.toml");
+  const auto sets = strength_overrides(scene, 2.0, {});
+  REQUIRE(sets.size() == 6);
+  const Scene reduced = parse_scene_text(text, "slope.toml", sets);
+  const Material& soil = reduced.materials[0];
+  CHECK(soil.parameter("residual_cohesion") == Approx(1e3));
+  CHECK(std::tan(soil.parameter("residual_friction_angle") * M_PI / 180) ==
+        Approx(std::tan(12 * M_PI / 180) / 2).epsilon(1e-12));
+  CHECK(soil.parameter("softening_strain") == 0.05);  // a strain, not a strength
 }

@@ -671,3 +671,157 @@ TEST_CASE("plastic work along a loading path is never negative", "[materials][pl
       CHECK(work - (stored(m, q) - start) >= -1e-3 * work);
     }
 }
+
+namespace {
+
+// c, phi falling from a peak to a residual strength over a plastic shear strain of 0.01.
+Material softening(Material m, Real residual_c, Real residual_phi) {
+  return m.set("residual_cohesion", residual_c)
+      .set("residual_friction_angle", residual_phi)
+      .set("softening_strain", 0.01);
+}
+
+// (s1 - s3)/2 at the Mohr-Coulomb limit of strength `s` for an in-plane centre (s1 + s3)/2.
+Real mohr_coulomb_radius(const PlasticStrength& s, Real centre) {
+  const Real phi = s.friction * M_PI / 180;
+  return s.cohesion * std::cos(phi) - centre * std::sin(phi);
+}
+
+}  // namespace
+
+TEST_CASE("mohr_coulomb with softening: a biaxial test peaks on the peak, ends on the residual",
+          "[materials][plasticity]") {
+  // The biaxial test above on a softening soil: the deviator climbs to the peak's closed-form
+  // limit, falls as the plastic shear strain kappa grows, and stays on the residual's limit
+  // once kappa passes the softening strain. Each plastic return lands on the surface of the
+  // kappa its step started from (explicit softening), to 1e-10 of the stresses as above. The
+  // residual at phi = 0 (Tresca) leaves the three Mohr-Coulomb planes' set singular: the
+  // return must skip it. psi = 10 is held at the softened phi once phi falls below it.
+  struct Case {
+    Real residual_c, residual_phi, psi;
+  };
+  for (const Case k : {Case{2e3, 20, 0}, Case{5e3, 0, 0}, Case{2e3, 20, 10}, Case{0, 5, 10}}) {
+    INFO("residual c " << k.residual_c << ", phi " << k.residual_phi << ", psi " << k.psi);
+    const ConstitutiveModel m(
+        softening(mohr_coulomb(10e3, 30, k.psi), k.residual_c, k.residual_phi));
+    const MohrCoulomb& mc = *m.as<MohrCoulomb>();
+    REQUIRE(mc.softening());
+    const Softening& soft = *mc.softening();
+    const Real shear = m.shear_modulus();
+    OneParticle q = at_stress(m, -110e3, -110e3, 0, -105e3);
+    Real peak = 0, worst = 0;
+    bool monotone = true;
+    for (int step = 0; step < 6000; ++step) {
+      q.tau[0] += 2 * shear * 2e-5;  // 0.5 kPa of deviator a step
+      q.tau[1] -= 2 * shear * 2e-5;
+      const Real kappa = q.plastic;
+      const PlasticStrength now = soft.at(kappa);
+      mc.update(q.view(), 0);
+      monotone = monotone && q.plastic >= kappa;
+      if (q.plastic > kappa) {
+        const auto surface = mc.surface().surface_at(now.cohesion, now.friction, now.dilatancy);
+        worst = std::max(worst,
+                         std::abs(mc.surface().worst_violation(sorted_principal(m, q), surface)));
+      }
+      peak = std::max(peak, 0.5 * (q.tau[0] - q.tau[1]));
+    }
+    CHECK(monotone);
+    CHECK(worst < 1e-10);
+    REQUIRE(q.plastic > soft.strain());
+    const StressUpdate<2> s = q.view();
+    const Real p = s.pressure(0, m.elastic());
+    const Real radius = 0.5 * (q.tau[0] - q.tau[1]), centre = 0.5 * (q.tau[0] + q.tau[1]) - p;
+    // The first return is at kappa = 0, onto the peak; with psi = 0 the centre stays at -110 kPa.
+    if (k.psi == 0) {
+      CHECK(peak == Approx(mohr_coulomb_radius(soft.peak(), -110e3)).margin(1e-10 * 300e3));
+      CHECK(centre == Approx(-110e3).epsilon(1e-10));
+    }
+    CHECK(radius == Approx(mohr_coulomb_radius(soft.residual(), centre)).margin(1e-10 * 300e3));
+    // It softened: at the same centre the residual's limit is well below the peak's. (With
+    // psi > 0 the soil dilates against the constraint and the confinement climbs instead.)
+    if (k.psi == 0) CHECK(radius < 0.8 * peak);
+  }
+}
+
+TEST_CASE("softening: the strength falls linearly to the residual and stays there",
+          "[materials][plasticity]") {
+  const ConstitutiveModel m(softening(mohr_coulomb(10e3, 30, 10), 2e3, 6));
+  const Softening& soft = *m.as<MohrCoulomb>()->softening();
+  CHECK(soft.at(0).cohesion == 10e3);
+  CHECK(soft.at(0.005).cohesion == Approx(6e3).epsilon(1e-14));
+  CHECK(soft.at(0.005).friction == Approx(18).epsilon(1e-14));
+  CHECK(soft.at(0.005).dilatancy == 10);  // below the softened phi: kept
+  CHECK(soft.at(0.009).dilatancy == Approx(30 - 24 * 0.9).epsilon(1e-14));  // held at phi
+  CHECK(soft.at(0.5).cohesion == 2e3);
+  CHECK(soft.at(0.5).friction == 6);
+  // Without residual keys there is none, and the model stays perfectly plastic.
+  CHECK_FALSE(ConstitutiveModel(mohr_coulomb(10e3, 30, 0)).as<MohrCoulomb>()->softening());
+  // Keys that do not make a softening are refused, naming the material and the key.
+  REQUIRE_THROWS_WITH(ConstitutiveModel(softening(mohr_coulomb(10e3, 30, 0), 20e3, 20)),
+                      "material 'm': residual_cohesion exceeds cohesion 10000 (softening only "
+                      "lowers the strength)");
+  REQUIRE_THROWS_WITH(ConstitutiveModel(softening(drucker_prager(10e3, 30), 2e3, 35)),
+                      Catch::Contains("residual_friction_angle exceeds friction_angle 30"));
+  REQUIRE_THROWS_WITH(ConstitutiveModel(mohr_coulomb(10e3, 30, 0).set("residual_cohesion", 1e3)),
+                      Catch::Contains("need softening_strain"));
+  REQUIRE_THROWS_WITH(ConstitutiveModel(mohr_coulomb(10e3, 30, 0).set("softening_strain", 0.1)),
+                      Catch::Contains("nothing to soften"));
+}
+
+TEST_CASE("mohr_coulomb: a softened surface at the peak strength returns the same bits",
+          "[materials][plasticity]") {
+  // The surface a softening particle's return is made at is the material's own at kappa = 0:
+  // the sets inverted on demand must give the return of the precomputed ones exactly.
+  const ConstitutiveModel m(mohr_coulomb(10e3, 30, 10).set("tensile_strength", 2e3));
+  const MohrCoulombReturn& r = m.as<MohrCoulomb>()->surface();
+  const auto same = r.surface_at(10e3, 30, 10);
+  int plastic = 0;
+  for (Real a = -300e3; a <= 20e3; a += 7.3e3)
+    for (Real b = a; b <= 20e3; b += 11.9e3)
+      for (Real c = -300e3; c <= a; c += 13.1e3) {
+        Vec3 one(b, a, c), other(b, a, c);  // sorted: b >= a >= c
+        const auto o1 = r.apply(one);
+        const auto o2 = r.apply(other, same);
+        plastic += o1.plastic;
+        CHECK(o1.plastic == o2.plastic);
+        CHECK(o1.active == o2.active);
+        CHECK((one.array() == other.array()).all());
+      }
+  CHECK(plastic > 100);
+}
+
+TEST_CASE("drucker_prager with softening: a biaxial test ends on the residual cone",
+          "[materials][plasticity]") {
+  // The Drucker-Prager biaxial test above, softening: the state after each plastic return is
+  // on the cone of the kappa its step started from, and once kappa passes the softening
+  // strain on the residual's, to 1e-10 of the limit (round-off).
+  const ConstitutiveModel m(softening(drucker_prager(10e3, 30), 2e3, 20));
+  const DruckerPrager& dp = *m.as<DruckerPrager>();
+  const Softening& soft = *dp.softening();
+  const Real p = 100e3, shear = m.shear_modulus();
+  OneParticle q;
+  q.density = m.elastic().density_for(p);
+  q.tau[0] = q.tau[1] = -10e3, q.tau[3] = 20e3;
+  Real peak = 0, worst = 0;
+  const auto yield_at = [&](const DruckerPrager::Cone& cone) {
+    const Real i1 = -3 * q.view().pressure(0, m.elastic());
+    return (cone.alpha * i1 + std::sqrt(j2_of(q)) - cone.k_c) / cone.k_c;
+  };
+  for (int step = 0; step < 6000; ++step) {
+    q.tau[0] += 2 * shear * 2e-5;
+    q.tau[1] -= 2 * shear * 2e-5;
+    const Real kappa = q.plastic;
+    const auto cone = DruckerPrager::cone_of(soft.at(kappa));
+    dp.update(q.view(), 0);
+    if (q.plastic > kappa) worst = std::max(worst, std::abs(yield_at(cone)));
+    peak = std::max(peak, std::sqrt(j2_of(q)));
+  }
+  CHECK(worst < 1e-10);
+  REQUIRE(q.plastic > soft.strain());
+  const auto residual = DruckerPrager::cone_of(soft.residual());
+  CHECK(std::abs(yield_at(residual)) < 1e-10);
+  // The peak's limit with s_zz not yet gone: at least k_c - 3 alpha p of the residual's.
+  const Real residual_limit = residual.k_c + 3 * residual.alpha * p;
+  CHECK(std::sqrt(j2_of(q)) == Approx(residual_limit).epsilon(1e-10));
+  CHECK(peak > 1.3 * residual_limit);
+}

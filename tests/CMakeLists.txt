@@ -99,6 +99,10 @@ set_tests_properties(column_collapse_fine PROPERTIES LABELS long)
 add_test(NAME column_collapse_fine_a1
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_column_collapse_fine.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR} 1)
 set_tests_properties(column_collapse_fine_a1 PROPERTIES LABELS long)
+# The walled plastic pit's balanced start in the corrected formulation: a long check.
+add_test(NAME pit_walls_plastic_balance
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_pit_balance.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
+set_tests_properties(pit_walls_plastic_balance PROPERTIES LABELS long)
 # The slow undrained cut against limit analysis (issue 18), about 11 s.
 add_test(NAME undrained_cut
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_undrained_cut.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})

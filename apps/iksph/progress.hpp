@@ -27,6 +27,13 @@ class Progress {
     if (const char* s = std::getenv("IKSPH_PROGRESS_SECONDS")) plain_interval_ = std::atof(s);
   }
 
+  // Counts the rate from now and `step` on: the set-up before the stages (a balanced start's
+  // relaxation) and a resume's earlier steps are not the stepping's speed.
+  void restart(long step) {
+    start_ = Clock::now();
+    base_step_ = step;
+  }
+
   // Whether a line is due: callers skip gathering the state (an O(N) count) when not.
   bool due() const {
     if (quiet_) return false;
@@ -39,7 +46,7 @@ class Progress {
     const auto now = Clock::now();
     last_ = now;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double rate = elapsed > 0 ? s.step / elapsed : 0;
+    const double rate = elapsed > 0 ? (s.step - base_step_) / elapsed : 0;
     char eta[32] = "?";
     if (s.remaining_steps >= 0 && rate > 0)
       std::snprintf(eta, sizeof eta, "%.0f s", s.remaining_steps / rate);
@@ -61,6 +68,7 @@ class Progress {
   bool quiet_, terminal_, dirty_ = false;
   double plain_interval_ = 5.0;
   Clock::time_point start_, last_;
+  long base_step_ = 0;
 };
 
 }  // namespace iksph::app

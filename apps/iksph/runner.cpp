@@ -275,6 +275,9 @@ class Run {
       std::printf("resuming %s at step %ld (stage %zu of %zu)\n", dir.c_str(), sim_.steps(),
                   cursor_.stage + 1, scene.stages.size());
     last_good_ = sim_.snapshot();
+    // The rate counts the stages' steps from here: not the balance's time, nor a resume's
+    // steps done before.
+    progress_.restart(sim_.steps());
   }
 
   static std::string format_position(const Vec<D>& x) {

@@ -62,6 +62,7 @@ class DruckerPrager {
       : elastic_(logarithmic(linear_elastic_response(m))), softening_(Softening::of(m)) {
     const FrictionAngles angles = friction_angles(m);
     cone_ = cone_of({m.parameter("cohesion"), angles.friction, angles.dilatancy});
+    residual_cone_ = softening_ ? cone_of(softening_->residual()) : cone_;
   }
   ElasticResponse elastic() const { return elastic_; }
   Real alpha() const { return cone_.alpha; }
@@ -79,8 +80,7 @@ class DruckerPrager {
   template <int D>
   void update(const StressUpdate<D>& s, Index i) const {
     if (!returns_role(s.role[i])) return;
-    const Real kappa = softening_ ? s.model_state[0][i] : 0;
-    const Cone cone = kappa > 0 ? cone_of(softening_->at(kappa)) : cone_;
+    const Cone cone = cone_at(softening_ ? s.model_state[0][i] : 0);
     Real p = s.pressure(i, elastic_);
     Real capacity = cone.k_c + cone.alpha * 3 * p;  // k_c - alpha I1, I1 = -3 p
     if (capacity < 0) {                             // beyond the apex: the mean stress to the apex
@@ -111,6 +111,13 @@ class DruckerPrager {
   }
 
  private:
+  // The cone at plastic shear strain kappa: the peak's and the residual's worked out once.
+  Cone cone_at(Real kappa) const {
+    if (kappa <= 0) return cone_;
+    if (kappa >= softening_->strain()) return residual_cone_;
+    return cone_of(softening_->at(kappa));
+  }
+
   // The dilatant return of sqrt(J2) = radius to the cone: the mean stress moves by
   // 3 K alpha_psi dlambda (compression), the returned sqrt(J2), or 0 at the apex, is returned.
   template <int D>
@@ -136,7 +143,7 @@ class DruckerPrager {
 
   ElasticResponse elastic_;
   std::optional<Softening> softening_;
-  Cone cone_;  // at the peak strength
+  Cone cone_, residual_cone_;  // at the peak and the residual strength (the peak's without)
 };
 
 }  // namespace iksph

@@ -105,10 +105,8 @@ class Softening {
     const Real c = m.parameter("cohesion"), phi = m.parameter("friction_angle", 0);
     if (!named(m)) return std::nullopt;
     const FrictionAngles peak = friction_angles(m);
-    return Softening(
-        {c, peak.friction, peak.dilatancy},
-        {m.parameter("residual_cohesion", c), m.parameter("residual_friction_angle", phi), 0},
-        m.parameter("softening_strain"));
+    return Softening({c, peak.friction, peak.dilatancy}, m.parameter("residual_cohesion", c),
+                     m.parameter("residual_friction_angle", phi), m.parameter("softening_strain"));
   }
 
   // What is wrong with a material's softening keys, and the key at fault; none when nothing.
@@ -142,8 +140,8 @@ class Softening {
 
   PlasticStrength at(Real kappa) const {
     const Real w = std::min(kappa / strain_, Real(1));
-    const Real phi = peak_.friction + w * (residual_.friction - peak_.friction);
-    return {peak_.cohesion + w * (residual_.cohesion - peak_.cohesion), phi,
+    const Real phi = peak_.friction + w * (residual_friction_ - peak_.friction);
+    return {peak_.cohesion + w * (residual_cohesion_ - peak_.cohesion), phi,
             std::min(peak_.dilatancy, phi)};
   }
   const PlasticStrength& peak() const { return peak_; }
@@ -151,8 +149,11 @@ class Softening {
   Real strain() const { return strain_; }
 
  private:
-  Softening(PlasticStrength peak, PlasticStrength residual, Real strain)
-      : peak_(peak), residual_(residual), strain_(strain) {}
+  Softening(PlasticStrength peak, Real residual_cohesion, Real residual_friction, Real strain)
+      : peak_(peak),
+        residual_cohesion_(residual_cohesion),
+        residual_friction_(residual_friction),
+        strain_(strain) {}
   static std::string number_text(Real v) {
     std::ostringstream text;
     text << v;
@@ -163,7 +164,8 @@ class Softening {
            !std::isnan(m.parameter("residual_friction_angle"));
   }
 
-  PlasticStrength peak_, residual_;
+  PlasticStrength peak_;
+  Real residual_cohesion_ = 0, residual_friction_ = 0;  // psi follows phi (at())
   Real strain_ = 1;
 };
 

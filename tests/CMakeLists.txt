@@ -21,6 +21,7 @@ add_executable(iksph_unit_tests
   unit/scene/test_scene_parser.cpp
   unit/scene/test_scene_warnings.cpp
   unit/scene/test_shared_lattice.cpp
+  unit/scene/test_rings.cpp
   unit/failure/test_failure_criterion.cpp
   unit/failure/test_coupling.cpp
   unit/excavation/test_killing.cpp
@@ -75,7 +76,8 @@ set_tests_properties(cli_reliability PROPERTIES LABELS cases)
 add_test(NAME crack_plate_against_fe
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_crack_plate_fe.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(crack_plate_against_fe PROPERTIES LABELS verification)
-# The plate with a hole under uniaxial load, both formulations (issue #17), a few s; and at
+# The plate with a hole under uniaxial load, both formulations, on the lattice and on rings
+# (issue #17), some 15 s; and at
 # twice the resolution, about a minute: a long check.
 add_test(NAME plate_hole_against_fe
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/test_plate_hole_fe.sh $<TARGET_FILE:iksph> ${PROJECT_SOURCE_DIR})

@@ -75,15 +75,23 @@ struct SceneSurround {
   bool hold_fixed = false;  // the fixed layers' stress is reset to the state too
 };
 
+// A body of rings about a centre (2D): rings r = inner_radius + (k + 1/2) dx out to
+// outer_radius, replacing the box bodies' lattice there (engine/sim/ring_fill.hpp).
+struct SceneRings {
+  std::vector<double> centre;
+  double inner_radius = 0, outer_radius = 0;
+};
+
 struct SceneBody {
   std::string name;
   std::string material;  // a material's name
   int material_index = 0;
   Role role = Role::solid;
-  SceneBox box;
-  std::vector<double> velocity;  // initial, m/s; kept on held axes (a driven body)
-  std::vector<int> fixed_axes;   // rollers: velocity components held at `velocity`'s
-  bool report_force = false;     // reactions: the force on it in history.csv
+  SceneBox box;                     // a rings body: the rings' bounding box
+  std::optional<SceneRings> rings;  // a body of rings instead of a box
+  std::vector<double> velocity;     // initial, m/s; kept on held axes (a driven body)
+  std::vector<int> fixed_axes;      // rollers: velocity components held at `velocity`'s
+  bool report_force = false;        // reactions: the force on it in history.csv
   std::optional<CantileverMode> cantilever_mode;
   std::optional<SceneStress> stress;  // stress-boundary bodies only
   std::optional<SceneSurround> surround;

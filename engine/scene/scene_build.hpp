@@ -9,6 +9,7 @@
 #include "engine/scene/scene_parser.hpp"
 #include "engine/sim/initial_conditions.hpp"
 #include "engine/sim/lattice_fill.hpp"
+#include "engine/sim/ring_fill.hpp"
 #include "engine/sim/simulation.hpp"
 
 namespace iksph {
@@ -27,10 +28,51 @@ Box<D> to_box(const SceneBox& b) {
 }
 
 template <int D>
-ParticleStore<D> build_particles(const Scene& scene) {
+std::vector<Rings> scene_rings(const std::vector<SceneBody>& bodies) {
+  std::vector<Rings> out;
+  if constexpr (D == 2)
+    for (const auto& b : bodies)
+      if (b.rings)
+        out.push_back(Rings{Vec<2>(b.rings->centre[0], b.rings->centre[1]), b.rings->inner_radius,
+                            b.rings->outer_radius});
+  return out;
+}
+
+// A body's particles appended to the store: a box's lattice sites outside every rings body,
+// or the rings.
+template <int D>
+void fill_body(ParticleStore<D>& store, const SceneBody& b, const Scene& scene,
+               const std::vector<Rings>& rings) {
+  const FillSpec<D> spec{b.material_index, b.role, scene.materials[b.material_index].density};
+  if constexpr (D == 2) {
+    if (b.rings) {
+      fill_rings(store, scene_rings<2>({b}).front(), scene.spacing, spec);
+      return;
+    }
+  }
+  const auto outside_all = [&](const Vec<D>& x) {
+    if constexpr (D == 2)
+      for (const auto& r : rings)
+        if (!outside_rings(r, x, scene.spacing)) return false;
+    return true;
+  };
+  fill_box_if(store, to_box<D>(b.box), scene.spacing, spec, outside_all, scene.lattice);
+}
+
+// The particles of the bodies as they fill (scene_bodies.hpp), and where each body's end.
+template <int D>
+struct FilledBodies {
   ParticleStore<D> store;
+  std::vector<Index> body_end;  // one past each expanded body's last particle
+};
+
+template <int D>
+FilledBodies<D> fill_bodies(const Scene& scene) {
+  FilledBodies<D> out;
+  ParticleStore<D>& store = out.store;
   store.reserve(static_cast<Index>(estimated_particle_count(scene)));
   const std::vector<SceneBody> bodies = expanded_bodies(scene);
+  const std::vector<Rings> rings = scene_rings<D>(bodies);
   bool rollers = false;
   for (const auto& b : bodies)
     rollers = rollers || !b.fixed_axes.empty();
@@ -40,9 +82,8 @@ ParticleStore<D> build_particles(const Scene& scene) {
   Index reporting = 0;
   for (const auto& b : bodies) {
     const Index first = store.size();
-    const Material& m = scene.materials[b.material_index];
-    fill_box(store, to_box<D>(b.box), scene.spacing,
-             FillSpec<D>{b.material_index, b.role, m.density}, scene.lattice);
+    fill_body(store, b, scene, rings);
+    out.body_end.push_back(store.size());
     Index axes = 0;
     for (int a : b.fixed_axes)
       axes |= Index{1} << a;
@@ -60,7 +101,12 @@ ParticleStore<D> build_particles(const Scene& scene) {
     }
     if (b.report_force) ++reporting;
   }
-  return store;
+  return out;
+}
+
+template <int D>
+ParticleStore<D> build_particles(const Scene& scene) {
+  return fill_bodies<D>(scene).store;
 }
 
 // Groups the particles into the scene's excavation parts; a part that takes no particle is
@@ -116,7 +162,8 @@ Mat3 scene_geostatic_stress(const Scene& scene, const Material& m, Real height) 
 
 // The geostatic initial state of every particle, and the prescribed stress of stress bodies.
 template <int D>
-void apply_initial_stress(ParticleStore<D>& store, const Scene& scene) {
+void apply_initial_stress(ParticleStore<D>& store, const Scene& scene,
+                          const std::vector<Index>& body_end) {
   constexpr int ND = component_count(FieldShape::deviatoric, D);
   const bool boundaries = scene.effects.has(Effect::stress_boundary);
   if (!scene.geostatic && !boundaries) return;
@@ -124,13 +171,11 @@ void apply_initial_stress(ParticleStore<D>& store, const Scene& scene) {
   if (boundaries) store.enable(Field::prescribed_stress);
   const std::vector<Material> materials = built_materials(scene);
   std::vector<ConstitutiveModel> models(materials.begin(), materials.end());
-  // Which body each particle came from: bodies fill in order.
-  Index first = 0;
-  for (const auto& b : expanded_bodies(scene)) {
+  const std::vector<SceneBody> bodies = expanded_bodies(scene);
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const SceneBody& b = bodies[k];
     const Material& m = materials[b.material_index];
-    const Index count = static_cast<Index>(
-        lattice_sites(to_box<D>(b.box), scene.spacing, scene.lattice).count.prod());
-    for (Index i = first; i < first + count; ++i) {
+    for (Index i = k == 0 ? 0 : body_end[k - 1]; i < body_end[k]; ++i) {
       const Real height = store.position_of(i)[D - 1];
       Real tau[ND];
       if (scene.geostatic && scene.geostatic->initial) {
@@ -155,7 +200,6 @@ void apply_initial_stress(ParticleStore<D>& store, const Scene& scene) {
           store.real(Field::prescribed_stress, k)[i] = tau[k];
       }
     }
-    first += count;
   }
 }
 
@@ -175,8 +219,8 @@ PhysicsParameters<D> build_parameters(const Scene& scene) {
 
 template <int D>
 Simulation<D> build_simulation(const Scene& scene) {
-  ParticleStore<D> store = build_particles<D>(scene);
-  apply_initial_stress(store, scene);
+  auto [store, body_end] = fill_bodies<D>(scene);
+  apply_initial_stress(store, scene, body_end);
   assign_parts(store, scene);
   Simulation<D> sim(std::move(store), built_materials(scene), scene.effects,
                     build_parameters<D>(scene), to_box<D>(scene.domain));

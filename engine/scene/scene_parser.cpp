@@ -20,6 +20,7 @@
 #include "engine/scene/scene_text.hpp"
 #include "engine/scene/scene_writer.hpp"
 #include "engine/scene/toml_reader.hpp"
+#include "engine/sim/ring_fill.hpp"
 
 namespace iksph {
 
@@ -156,6 +157,31 @@ std::optional<CantileverMode> read_cantilever_mode(const TomlReader& r) {
   return c;
 }
 
+// A rings body's rings, and its bounding box for the domain's check.
+std::optional<SceneRings> read_rings(const TomlReader& r, const Scene& scene, SceneBox& bounds) {
+  const KeySpecs keys = keys_of("bodies.rings");
+  if (!r.has("rings")) return std::nullopt;
+  const TomlReader t = r.table(key(kBodyKeys, "rings"));
+  const Clean clean(r.errors());
+  if (scene.dimension != 2) r.fail("rings", "are 2D bodies (a 3D body is a box)");
+  if (r.has("box")) r.fail("box", "and 'rings' are two shapes: give one");
+  SceneRings rings;
+  rings.centre = t.vector(key(keys, "centre"), 2);
+  rings.inner_radius = t.number(key(keys, "inner_radius"));
+  rings.outer_radius = t.number(key(keys, "outer_radius"));
+  t.reject_unknown_keys({keys});
+  if (!clean()) return rings;
+  if (!(rings.outer_radius - rings.inner_radius >= (1 - 1e-9) * scene.spacing))
+    t.fail("outer_radius",
+           "lays no ring: it must lie at least one spacing (scene.spacing) "
+           "beyond inner_radius");
+  for (int d = 0; d < 2; ++d) {
+    bounds.lower.push_back(rings.centre[d] - rings.outer_radius);
+    bounds.upper.push_back(rings.centre[d] + rings.outer_radius);
+  }
+  return rings;
+}
+
 Role role_from(const std::string& name) {
   for (Role r : {Role::wall, Role::fixed, Role::stress_boundary})
     if (name == role_name(r)) return r;
@@ -176,9 +202,17 @@ SceneBody read_body(const TomlReader& r, const Scene& scene) {
     r.fail("material", "names no material of the scene");
   b.role = role_from(r.string(key(body_keys, "role")));
   const Clean box_clean(r.errors());
-  b.box = read_box(r, key(body_keys, "box"), dim);
-  if (box_clean() && !inside(b.box, scene.domain))
-    r.fail("box", "lies (partly) outside the scene's domain");
+  if (r.has("rings")) {
+    b.rings = read_rings(r, scene, b.box);
+    if (box_clean() && !inside(b.box, scene.domain))
+      r.fail("rings", "reach outside the scene's domain");
+    if (r.has("surround")) r.fail("surround", "lays layers around a box; this body is rings");
+  } else {
+    if (!r.has("box")) r.fail_here("missing required key '" + r.path() + ".box'");
+    b.box = read_box(r, key(body_keys, "box"), dim);
+    if (box_clean() && !inside(b.box, scene.domain))
+      r.fail("box", "lies (partly) outside the scene's domain");
+  }
   b.velocity = r.vector(key(body_keys, "velocity"), dim);
   static const char* const axes[] = {"x", "y", "z"};
   for (const auto& axis : r.strings(key(body_keys, "fixed_axes"))) {
@@ -204,7 +238,7 @@ SceneBody read_body(const TomlReader& r, const Scene& scene) {
            "names history.csv columns after the body: its name may not "
            "hold a comma, a quote or a line break");
   b.cantilever_mode = read_cantilever_mode(r);
-  b.surround = read_surround(r, scene, b.role);
+  if (!b.rings) b.surround = read_surround(r, scene, b.role);
   r.reject_unknown_keys({body_keys});
   return b;
 }
@@ -472,14 +506,23 @@ void read_bodies(const TomlReader& root, Scene& scene) {
   }
   if (scene.lattice == Lattice::shared)
     for (std::size_t a = 0; a < filled.size(); ++a)
-      if (!holds_shared_site(filled[a].box, scene.spacing))
+      if (!filled[a].rings && !holds_shared_site(filled[a].box, scene.spacing))
         tables[table_of[a]].fail(
             "box", "'" + filled[a].name + "' holds no site of the shared lattice (scene.lattice)");
+  // Rings take the place of the boxes' sites within them; two rings bodies may not meet.
   for (std::size_t a = 0; a < filled.size(); ++a)
-    for (std::size_t b = 0; b < a; ++b)
-      if (overlap(filled[a].box, filled[b].box, 1e-9 * scene.spacing))
+    for (std::size_t b = 0; b < a; ++b) {
+      const auto& p = filled[a].rings;
+      const auto& q = filled[b].rings;
+      if (p && q &&
+          std::hypot(p->centre[0] - q->centre[0], p->centre[1] - q->centre[1]) <
+              p->outer_radius + q->outer_radius)
+        tables[table_of[a]].fail("rings",
+                                 "'" + filled[a].name + "' overlaps body '" + filled[b].name + "'");
+      if (!p && !q && overlap(filled[a].box, filled[b].box, 1e-9 * scene.spacing))
         tables[table_of[a]].fail(table_of[a] == table_of[b] ? "surround" : "box",
                                  "'" + filled[a].name + "' overlaps body '" + filled[b].name + "'");
+    }
 }
 
 void read_excavation_parts(const TomlReader& root, Scene& scene, const TomlReader& meta) {
@@ -628,6 +671,12 @@ std::string resolved_scene_toml(const Scene& scene) {
 long estimated_particle_count(const Scene& scene) {
   double total = 0;
   for (const auto& b : expanded_bodies(scene)) {
+    if (b.rings) {
+      const Rings rings{Vec<2>(b.rings->centre[0], b.rings->centre[1]), b.rings->inner_radius,
+                        b.rings->outer_radius};
+      total += static_cast<double>(ring_particle_count(rings, scene.spacing));
+      continue;
+    }
     double n = 1;
     for (int d = 0; d < scene.dimension; ++d)
       n *= std::round((b.box.upper[d] - b.box.lower[d]) / scene.spacing);

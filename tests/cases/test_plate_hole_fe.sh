@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# The plate with a hole under uniaxial load (issue #17) against its CalculiX reference, both
-# formulations, at a = 10 dx (or 20 dx with --fine: the long check). What it holds, measured
-# (compare_plate_hole.py; fractions of the FE hoop stress at the first row's particles):
-#   a = 10 dx   paper: pole 21 % low, axis 13 % low; corrected 15 %, 11 %
-#   a = 20 dx   paper: 25 %, 21 % (no convergence); corrected 13.5 %, 12 %
-# so the corrected formulation is the closer at both and the only one whose pole error falls,
-# but not within the issue's 10 % (cases/README.md, "Stress at free faces").
+# The plate with a hole under uniaxial load (issue #17) against its CalculiX reference, at
+# a = 10 dx (or 20 dx with --fine: the long check), on the lattice (cases/plate_hole.toml) in
+# both formulations and on rings (cases/plate_hole_rings.toml). What it holds, measured
+# (compare_plate_hole.py; fractions of the FE hoop stress at the first row's particles; on
+# rings, positive: the particles read above the FE's magnitude):
+#   lattice a = 10 dx   paper: pole 21 % low, axis 13 % low; corrected 15 %, 11 %
+#   lattice a = 20 dx   paper: 25 %, 21 % (no convergence); corrected 13.5 %, 12 %
+#   rings   a = 10 dx   corrected: pole +1.7 %, axis +3.5 %, the row's RMS 1.9 %; paper -6.6, +0.5
+#   rings   a = 20 dx   corrected: pole -1.8 %, axis -2.5 %, RMS 1.3 %; paper -15, -11
+# The lattice's staircase is what holds the first row low (cases/README.md, "Corrected
+# formulation"); on rings the corrected formulation meets the issue's 10 %.
 # Usage: test_plate_hole_fe.sh IKSPH_BINARY SOURCE_DIR [--fine]
 set -eu
 work=$(mktemp -d)
@@ -13,18 +17,27 @@ trap 'rm -rf "$work"' EXIT
 dx=0.01
 [ "${3:-}" = "--fine" ] && dx=0.005
 reference="$2/cases/reference/plate_hole"
+compare() {  # NAME SCENE DX FORMULATION
+  "$1" run "$SRC/cases/$2.toml" --out "$work/$5" --quiet --no-figures \
+    --set physics.formulation=$4 --set scene.spacing=$3
+  /usr/bin/python3 "$SRC/tests/verification/compare_plate_hole.py" "$work/$5" "$reference" $3 \
+    > "$work/$5.json"
+  echo "$5: $(cat "$work/$5.json")"
+}
+SRC=$2
 for formulation in paper corrected; do
-  "$1" run "$2/cases/plate_hole.toml" --out "$work/$formulation" --quiet --no-figures \
-    --set physics.formulation=$formulation --set scene.spacing=$dx
-  /usr/bin/python3 "$2/tests/verification/compare_plate_hole.py" "$work/$formulation" \
-    "$reference" $dx > "$work/$formulation.json"
-  cat "$work/$formulation.json"
+  compare "$1" plate_hole $dx $formulation $formulation
 done
+compare "$1" plate_hole_rings $dx corrected rings
+compare "$1" plate_hole_rings $dx paper rings_paper
+# The fine check also runs the rings at 10 dx, to see the error fall.
+[ $dx = 0.005 ] && compare "$1" plate_hole_rings 0.01 corrected rings_coarse
 /usr/bin/python3 - "$work" $dx <<'PY'
-import json, sys
+import json, os, sys
 work, dx = sys.argv[1], float(sys.argv[2])
-paper = json.load(open(f"{work}/paper.json"))["point"]
-corrected = json.load(open(f"{work}/corrected.json"))["point"]
+def load(name):
+    return json.load(open(f"{work}/{name}.json"))["point"]
+paper, corrected, rings = load("paper"), load("corrected"), load("rings")
 failures = []
 def check(ok, what):
     print(("ok   " if ok else "FAIL ") + what)
@@ -39,5 +52,21 @@ for where in ("pole", "axis"):
     # a regression of the corrected pair force shows as 0.2 and more (the paper's own).
     bound = {0.01: {"pole": 0.17, "axis": 0.135}, 0.005: {"pole": 0.155, "axis": 0.145}}[dx]
     check(c < bound[where], f"{where}: corrected {c:.3f} below {bound[where]}")
+    # On rings: the issue's 10 % at both resolutions (measured 0.017 / 0.035 at 10 dx, 0.018 /
+    # 0.025 at 20 dx; the lattice's 0.15 is what a lost ring layout would show).
+    r = abs(rings[where]["error"])
+    check(r < 0.10, f"{where}: corrected on rings {r:.3f} within the issue's 0.10")
+# The whole first ring, RMS over the FE peak: measured 0.019 at 10 dx, 0.013 at 20 dx.
+check(rings["ring"]["rms_error"] < 0.05, f"rings: first row RMS {rings['ring']['rms_error']:.3f} below 0.05")
+if os.path.exists(f"{work}/rings_coarse.json"):
+    coarse = load("rings_coarse")
+    worst = lambda d: max(abs(d["pole"]["error"]), abs(d["axis"]["error"]))
+    # Closer at 20 dx: the worst of pole and axis 0.035 -> 0.025, the row's RMS 0.019 -> 0.013.
+    # (The pole alone is 0.017 and 0.018, of opposite signs: level within round-off of it.)
+    check(worst(rings) < worst(coarse),
+          f"rings: worst edge error {worst(rings):.3f} at 20 dx below {worst(coarse):.3f} at 10 dx")
+    check(rings["ring"]["rms_error"] < coarse["ring"]["rms_error"],
+          f"rings: first row RMS {rings['ring']['rms_error']:.3f} at 20 dx below "
+          f"{coarse['ring']['rms_error']:.3f} at 10 dx")
 sys.exit(1 if failures else 0)
 PY

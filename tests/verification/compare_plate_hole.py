@@ -5,18 +5,19 @@ hole's edge, where the stress concentrates (issue #17: free faces).
 
 usage: compare_plate_hole.py RUN_DIR REFERENCE_DIR DX [--within FRACTION]
 
-Each particle is compared with the finite-element stress at its own lattice point (the
-reference's fe_at_particles_dx*.csv); the displacements (some 1e-4 of the plate) are far below
-a spacing, so the nearest lattice point is the particle's. Reported, as fractions of the
-FE value there:
+Each particle is compared with the finite-element stress at its own starting point (the
+reference's fe_at_particles_dx*.csv for the lattice of cases/plate_hole.toml,
+fe_at_rings_dx*.csv for the rings of cases/plate_hole_rings.toml); the displacements (some 1e-4
+of the plate) are far below a spacing, so the nearest sample point is the particle's. Reported,
+as fractions of the FE value there:
 - pole: the mean of the four particles nearest the hole's poles (0.25, 0.25 +- a), where
   sigma_tt = sigma_xx is the compressive peak (FE -4.5 P there at dx 0.01, -4.8 P on the edge);
 - axis: the same on the load's axis (0.25 +- a, 0.25), sigma_tt = sigma_yy, in tension;
 - ring: the root mean square over the whole first row (r - a < dx) of the error in
   sigma_tt, over the largest |sigma_tt| of the FE there;
 - the same three against the FE field as the particles would sample it (`smoothed`): the
-  Shepard kernel average sum_j W_ij sigma_FE(x_j) / sum_j W_ij over the lattice points j in
-  i's support (h = 1.3 dx). A particle next to a free face averages over a support that lies
+  Shepard kernel average sum_j W_ij sigma_FE(x_j) / sum_j W_ij over the particles' points j
+  in i's support (h = 1.3 dx). A particle next to a free face averages over a support that lies
   on one side: this is the value an exact field gives there, and the part of the error that
   the discretisation adds beyond it.
 With --within F the script exits 1 unless the pole's and the axis' errors are below F.
@@ -38,11 +39,29 @@ RADIUS = 0.1
 
 
 def reference(reference_dir, dx):
-    with open(os.path.join(reference_dir, f"fe_at_particles_dx{dx}.csv")) as f:
-        rows = list(csv.DictReader(f))
-    xy = np.array([[float(r["x"]), float(r["y"])] for r in rows])
-    s = np.array([[float(r[k]) for k in ("sxx", "syy", "sxy")] for r in rows])
-    return xy, s
+    """The FE stress at every point the reference sampled for this dx: the lattice's
+    (fe_at_particles_dx*.csv) and the rings' (fe_at_rings_dx*.csv)."""
+    xy, s = [], []
+    for layout in ("particles", "rings"):
+        path = os.path.join(reference_dir, f"fe_at_{layout}_dx{dx}.csv")
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+        xy += [[float(r["x"]), float(r["y"])] for r in rows]
+        s += [[float(r[k]) for k in ("sxx", "syy", "sxy")] for r in rows]
+    return np.array(xy), np.array(s)
+
+
+def nearest_points(points, at):
+    """For each point of `at`, the distance to the nearest of `points` and its index (numpy
+    alone: the CI machine has no scipy)."""
+    distance, index = np.empty(len(at)), np.empty(len(at), dtype=int)
+    for start in range(0, len(at), 1000):
+        d2 = ((at[start:start + 1000, None, :] - points[None, :, :]) ** 2).sum(axis=2)
+        index[start:start + 1000] = d2.argmin(axis=1)
+        distance[start:start + 1000] = np.sqrt(d2.min(axis=1))
+    return distance, index
 
 
 def hoop(xy, s):
@@ -91,18 +110,16 @@ def compare(run_dir, reference_dir, dx):
     xy = points[plate, :2]
     stress = arrays["stress"][plate]  # Voigt xx yy zz xy yz zx
     sph_s = stress[:, [0, 1, 3]]
-    # Each particle's lattice point: (k + 1/2) dx.
-    lattice = (np.floor(xy / dx) + 0.5) * dx
-    index = {(round(p[0] / dx * 2), round(p[1] / dx * 2)): k for k, p in enumerate(fe_xy)}
-    pairs = [(k, index[key]) for k, p in enumerate(lattice)
-             if (key := (round(p[0] / dx * 2), round(p[1] / dx * 2))) in index]
-    sph_k = np.array([a for a, _ in pairs])
-    fe_k = np.array([b for _, b in pairs])
+    # Each particle's sample point: the nearest, within a twentieth of a spacing (the
+    # displacements, some 1e-4 of the plate, are far below that; the points are dx apart).
+    distance, nearest = nearest_points(fe_xy, xy)
+    sph_k = np.flatnonzero(distance < 0.05 * dx)
+    fe_k = nearest[sph_k]
     at = fe_xy[fe_k]
     sph_tt, fe_tt = hoop(at, sph_s[sph_k]), hoop(at, fe_s[fe_k])
     r = np.hypot(*(at - CENTRE).T)
     first = r - RADIUS < dx
-    smoothed_tt = hoop(at, shepard(fe_xy, fe_s, at, 1.3 * dx))
+    smoothed_tt = hoop(at, shepard(at, fe_s[fe_k], at, 1.3 * dx))
     out = {}
     for label, reference_tt in (("point", fe_tt), ("smoothed", smoothed_tt)):
         out[label] = edge_errors(at, first, sph_tt, reference_tt, dx)

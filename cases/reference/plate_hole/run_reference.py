@@ -13,6 +13,7 @@ motions), runs ccx on one thread and reads the nodal stresses. Then it writes
   fe_at_particles_dx*.csv  the finest level's stress at the lattice points of the SPH plate
                         at dx = 0.01 and 0.005 m within 2a of the centre (the particles the
                         comparison reads), x y sxx syy szz sxy in Pa
+  fe_at_rings_dx*.csv   the same at the particles of cases/plate_hole_rings.toml's rings
 
 and checks the finest level far from the hole (sigma_xx = -P at the loaded edges' middles).
 The infinite plate (Kirsch) has sigma_tt = -3P at the pole and +P on the axis; this finite
@@ -92,6 +93,28 @@ def lattice_points(dx):
     return xy[(r > RADIUS) & (r < 2 * RADIUS)]
 
 
+def ring_points(dx):
+    """The particles of cases/plate_hole_rings.toml's rings body within 2a (engine/sim/
+    ring_fill.hpp's layout): rings r = a + (k + 1/2) dx, m = 4 round(2 pi r / 4 dx) on each
+    at angles (i + 1/2) 2 pi / m. A rings body ending anywhere up to 2a lays a subset."""
+    points = []
+    for k in range(int(np.floor(RADIUS / dx + 0.5))):
+        r = RADIUS + (k + 0.5) * dx
+        m = 4 * max(1, int(np.floor(2 * np.pi * r / (4 * dx) + 0.5)))
+        t = (np.arange(m) + 0.5) * 2 * np.pi / m
+        points.append(CENTRE + r * np.column_stack([np.cos(t), np.sin(t)]))
+    return np.concatenate(points)
+
+
+def write_field(path, xy, s):
+    assert np.isfinite(s).all()
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["x", "y", "sxx", "syy", "szz", "sxy"])
+        for p, v in zip(xy, s):
+            w.writerow([f"{p[0]:.6f}", f"{p[1]:.6f}"] + [f"{c:.6e}" for c in v])
+
+
 def main():
     os.makedirs(WORK, exist_ok=True)
     rows, field = [], None
@@ -117,14 +140,9 @@ def main():
     edge = field(np.array([[1e-6, 0.25], [PLATE - 1e-6, 0.25]]))
     assert np.allclose(edge[:, 0], -P, rtol=0.02), edge
     for dx in SPACINGS:
-        xy = lattice_points(dx)
-        s = field(xy)
-        assert np.isfinite(s).all()
-        with open(os.path.join(HERE, f"fe_at_particles_dx{dx}.csv"), "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["x", "y", "sxx", "syy", "szz", "sxy"])
-            for p, v in zip(xy, s):
-                w.writerow([f"{p[0]:.6f}", f"{p[1]:.6f}"] + [f"{c:.6e}" for c in v])
+        for layout, points in (("particles", lattice_points), ("rings", ring_points)):
+            xy = points(dx)
+            write_field(os.path.join(HERE, f"fe_at_{layout}_dx{dx}.csv"), xy, field(xy))
     return 0
 
 

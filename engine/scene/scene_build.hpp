@@ -101,6 +101,8 @@ FilledBodies<D> fill_bodies(const Scene& scene) {
     }
     if (b.report_force) ++reporting;
   }
+  if constexpr (D == 2)
+    if (!rings.empty()) relax_ring_seams(store, rings, scene.spacing, scene.smoothing_ratio);
   return out;
 }
 

@@ -15,7 +15,9 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
+#include "engine/kernels/cubic_spline.hpp"
 #include "engine/particles/particle_store.hpp"
 #include "engine/sim/lattice_fill.hpp"
 
@@ -78,6 +80,67 @@ inline Index fill_rings(ParticleStore<2>& store, const Rings& rings, Real dx,
     }
   }
   return added;
+}
+
+}  // namespace iksph
+
+namespace iksph {
+
+// The seam where the rings meet the lattice is an irregular layout: gaps and near pairs a
+// half spacing apart, where the kernel sums lose their zeroth-order balance and a uniform
+// stress pushes. Relaxing it: the particles within 1.5 dx of the rings' edge shift down the
+// gradient of their number density (Lind et al. 2012's shifting, delta x = -h^2/2 grad C,
+// at most dx / 10 a pass), the rest held; then each relaxed particle's volume is the
+// lattice's times the lattice's kernel sum over its own, so the seam's mass follows its
+// layout.
+inline void relax_ring_seams(ParticleStore<2>& store, const std::vector<Rings>& all_rings, Real dx,
+                             Real h_ratio, int passes = 30) {
+  const CubicSpline<2> kernel(h_ratio * dx);
+  const Real reach = kernel.support();
+  Real lattice_sum = 0;  // sum_j W_ij over a square lattice, j = i included
+  const int n = static_cast<int>(std::ceil(reach / dx));
+  for (int a = -n; a <= n; ++a)
+    for (int b = -n; b <= n; ++b)
+      lattice_sum += kernel.value(dx * std::hypot(Real(a), Real(b)));
+  for (const Rings& rings : all_rings) {
+    const Real edge = rings_edge(rings, dx);
+    std::vector<Index> near, moving;  // candidates within reach of the band; the band
+    for (Index i = 0; i < store.size(); ++i) {
+      const Real off = std::abs((store.position_of(i) - rings.centre).norm() - edge);
+      if (off < 1.5 * dx + reach) near.push_back(i);
+      if (off < 1.5 * dx) moving.push_back(i);
+    }
+    const auto density_gradient = [&](Index i, Real& sum) {
+      Vec<2> g = Vec<2>::Zero();
+      sum = 0;
+      const Vec<2> xi = store.position_of(i);
+      for (Index j : near) {
+        const Vec<2> xij = xi - store.position_of(j);
+        const Real r = xij.norm();
+        if (r >= reach) continue;
+        sum += kernel.value(r);
+        if (j != i) g += dx * dx * kernel.gradient_factor(r) * xij;
+      }
+      return g;
+    };
+    std::vector<Vec<2>> shift(moving.size());
+    for (int pass = 0; pass < passes; ++pass) {
+      for (std::size_t k = 0; k < moving.size(); ++k) {
+        Real sum = 0;
+        Vec<2> s = -Real(0.5) * kernel.h() * kernel.h() * density_gradient(moving[k], sum);
+        if (s.norm() > dx / 10) s *= dx / 10 / s.norm();
+        shift[k] = s;
+      }
+      for (std::size_t k = 0; k < moving.size(); ++k)
+        for (int d = 0; d < 2; ++d)
+          store.real(Field::position, d)[moving[k]] += shift[k][d];
+    }
+    for (Index i : moving) {
+      Real sum = 0;
+      (void)density_gradient(i, sum);
+      store.real(Field::mass)[i] = store.real(Field::density)[i] * dx * dx * lattice_sum / sum;
+    }
+  }
 }
 
 }  // namespace iksph

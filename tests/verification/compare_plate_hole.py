@@ -15,6 +15,8 @@ as fractions of the FE value there:
 - axis: the same on the load's axis (0.25 +- a, 0.25), sigma_tt = sigma_yy, in tension;
 - ring: the root mean square over the whole first row (r - a < dx) of the error in
   sigma_tt, over the largest |sigma_tt| of the FE there;
+- rows 2-4 (`rows_2_to_4`, under `point`): the same at the pole and on the axis, one figure a
+  row, as fractions of the FE magnitude, and their mean size: what lies behind the first row;
 - the same three against the FE field as the particles would sample it (`smoothed`): the
   Shepard kernel average sum_j W_ij sigma_FE(x_j) / sum_j W_ij over the particles' points j
   in i's support (h = 1.3 dx). A particle next to a free face averages over a support that lies
@@ -101,6 +103,24 @@ def edge_errors(at, first, sph_tt, fe_tt, dx):
     return out
 
 
+def rows_behind(at, r, sph_tt, fe_tt, dx):
+    """Rows 2-4 at the pole and on the axis: each row's four particles' mean |sigma_tt| over
+    the FE's, less 1 (positive: the particles read above the FE's magnitude), and the mean
+    of their sizes. None where a row has not its four."""
+    out = {}
+    for name, axis in (("pole", 1), ("axis", 0)):
+        across = np.abs(at[:, 1 - axis] - CENTRE[1 - axis])
+        errors = []
+        for row in (1, 2, 3):
+            m = (np.abs(r - RADIUS - (row + 0.5) * dx) < 0.3 * dx) & (across < dx)
+            if m.sum() != 4:
+                return None
+            errors.append(float(abs(sph_tt[m].mean()) / abs(fe_tt[m].mean()) - 1))
+        out[name] = errors
+    out["mean_size"] = float(np.mean(np.abs(out["pole"] + out["axis"])))
+    return out
+
+
 def compare(run_dir, reference_dir, dx):
     """{"point": ..., "smoothed": ...} as the module docstring says; None if the run's particles
     at the pole or the axis are not the four expected."""
@@ -125,6 +145,7 @@ def compare(run_dir, reference_dir, dx):
         out[label] = edge_errors(at, first, sph_tt, reference_tt, dx)
         if out[label] is None:
             return None
+    out["point"]["rows_2_to_4"] = rows_behind(at, r, sph_tt, fe_tt, dx)
     return out
 
 

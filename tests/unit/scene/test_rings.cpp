@@ -2,8 +2,8 @@
 // the box bodies' lattice within their edge, so that a curved free face is followed by the
 // particles. What must hold: the rings' mass is the annulus', exactly; the layout is
 // symmetric about both axes through the centre; no box site stays within the edge and none
-// comes nearer a ring particle than half a spacing; and the scene reader refuses what it
-// cannot build.
+// comes nearer a ring particle than half a spacing; the relaxed seam's kernel sums are a
+// partition of unity to a few per cent; and the scene reader refuses what it cannot build.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -85,22 +85,50 @@ TEST_CASE("rings hold the annulus' mass, four-fold symmetric", "[scene][rings]")
   }
 }
 
+namespace {
+
+// The seam's layout: the worst departure of the kernel sum of volumes, sum_j V_j W_ij, from 1
+// over the particles within 1.5 dx of the rings' edge, and the nearest pair there.
+struct SeamLayout {
+  Real worst_unity = 0, nearest_pair = 1;
+};
+
+SeamLayout seam_layout(const ParticleStore<2>& store, Real dx, Real h, Real edge) {
+  const CubicSpline<2> kernel(h);
+  const Vec<2> centre(0.25, 0.25);
+  SeamLayout out;
+  for (Index i = 0; i < store.size(); ++i) {
+    if (std::abs((store.position_of(i) - centre).norm() - edge) >= 1.5 * dx) continue;
+    Real unity = 0;
+    for (Index j = 0; j < store.size(); ++j) {
+      const Real r = (store.position_of(i) - store.position_of(j)).norm();
+      unity += store.real(Field::mass)[j] / store.real(Field::density)[j] * kernel.value(r);
+      if (j != i) out.nearest_pair = std::min(out.nearest_pair, r);
+    }
+    out.worst_unity = std::max(out.worst_unity, std::abs(unity - 1));
+  }
+  return out;
+}
+
+}  // namespace
+
 TEST_CASE("a rings body takes the place of the plate's lattice within its edge", "[scene][rings]") {
   const Scene scene = parse_scene_text(plate_with_rings(kHoleRings), "r.toml");
-  const FilledBodies<2> filled = fill_bodies<2>(scene);
-  REQUIRE(filled.body_end.size() == 2);
-  const Index plate_end = filled.body_end[0];
-  const ParticleStore<2>& store = filled.store;
+  const std::vector<SceneBody> bodies = expanded_bodies(scene);
+  const std::vector<Rings> rings = scene_rings<2>(bodies);
+  ParticleStore<2> laid;  // as laid, before the seam is relaxed
+  for (const auto& b : bodies)
+    fill_body(laid, b, scene, rings);
+  const Index plate_end = laid.size() - ring_particle_count(rings.front(), 0.01);
   const Vec<2> centre(0.25, 0.25);
   Real nearest_across = 1, mass = 0;
   for (Index i = 0; i < plate_end; ++i) {
-    REQUIRE((store.position_of(i) - centre).norm() >= 0.15);
-    for (Index j = plate_end; j < store.size(); ++j)
-      nearest_across =
-          std::min(nearest_across, (store.position_of(i) - store.position_of(j)).norm());
+    REQUIRE((laid.position_of(i) - centre).norm() >= 0.15);
+    for (Index j = plate_end; j < laid.size(); ++j)
+      nearest_across = std::min(nearest_across, (laid.position_of(i) - laid.position_of(j)).norm());
   }
-  for (Index i = 0; i < store.size(); ++i)
-    mass += store.real(Field::mass)[i];
+  for (Index i = 0; i < laid.size(); ++i)
+    mass += laid.real(Field::mass)[i];
   // A ring particle lies at most 0.15 - dx / 2, a site at least at 0.15.
   CHECK(nearest_across >= 0.5 * 0.01 - 1e-12);
   // The plate less the hole: the lattice's sites outside a circle of 15 dx stand for its
@@ -109,7 +137,20 @@ TEST_CASE("a rings body takes the place of the plate's lattice within its edge",
   // dx / 2); the bound leaves room for that, not for a ring of sites lost or doubled (6 %).
   const Real area = 0.25 - std::numbers::pi * 0.01;
   CHECK(mass / 2500.0 == Approx(area).epsilon(0.005));
-  CHECK(store.size() == estimated_particle_count(scene) - (2500 - plate_end));
+
+  // The scene's fill relaxes the seam: its kernel sums nearer a partition of unity, with no
+  // pair brought nearer. Measured: the worst |sum_j V_j W_ij - 1| 0.114 as laid, 0.018
+  // relaxed; the nearest pair 0.664 dx and 0.666 dx. A quarter leaves room for round-off of
+  // the passes, not for a relaxation that does nothing.
+  const FilledBodies<2> filled = fill_bodies<2>(scene);
+  REQUIRE(filled.body_end == std::vector<Index>{plate_end, laid.size()});
+  const SeamLayout before = seam_layout(laid, 0.01, 0.013, 0.15);
+  const SeamLayout after = seam_layout(filled.store, 0.01, 0.013, 0.15);
+  INFO("as laid " << before.worst_unity << ", " << before.nearest_pair << "; relaxed "
+                  << after.worst_unity << ", " << after.nearest_pair);
+  CHECK(after.worst_unity < 0.25 * before.worst_unity);
+  CHECK(after.nearest_pair >= before.nearest_pair - 1e-12);
+  CHECK(filled.store.size() == estimated_particle_count(scene) - (2500 - plate_end));
 }
 
 TEST_CASE("the scene reader refuses rings it cannot build", "[scene][rings]") {

@@ -544,6 +544,17 @@ void Simulation<D>::add_hourglass_forces() {
   auto scope = timer_.measure(Phase::hourglass);
   const Index n = store_.size();
   const auto material = store_.integer(Field::material);
+  // The springs act between particles of one material, and not across the face between
+  // stress-boundary particles and the rest: the stress layers slide on the held fixed layers
+  // outside them (a jump in the displacement, which a spring a spacing long resists ever more
+  // stiffly as dx falls: the plate with a hole read 33-48 % low at alpha 1 with it).
+  const auto role = store_.integer(Field::role);
+  const Index stress_group = static_cast<Index>(materials_.size());
+  hourglass_group_.resize(n);
+  for_each_particle(n, [&](Index i) {
+    hourglass_group_[i] =
+        material[i] + (role[i] == static_cast<Index>(Role::stress_boundary) ? stress_group : 0);
+  });
   hourglass_member_.resize(n);
   {
     const Real* eta =
@@ -559,7 +570,7 @@ void Simulation<D>::add_hourglass_forces() {
   HourglassMomentPair<D> moments{kernel_};
   moments.volume = volume_.data();
   moments.member = hourglass_member_.data();
-  moments.material = material.data();
+  moments.material = hourglass_group_.data();
   std::array<Real*, NS> current;
   std::array<Real*, D * D> start;
   for (int k = 0; k < NS; ++k) {

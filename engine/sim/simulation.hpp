@@ -155,6 +155,7 @@ class Simulation {
   std::array<std::vector<Real>, symmetric_components<D>> hourglass_moment_;  // M_i
   std::vector<Real> hourglass_stiffness_;  // alpha E_i, 0 where i takes no part
   std::vector<Real> hourglass_member_;     // 1: i is neither failed nor yielded
+  std::vector<Index> hourglass_group_;     // pairs of one group only (add_hourglass_forces)
   std::vector<bool> yields_;  // per material: its model's state[0] is the plastic strain
   EffectSet effects_;
   PhysicsParameters<D> parameters_;

@@ -69,6 +69,30 @@ TEST_CASE("hourglass: no force for any affine motion, edges and corners included
   CHECK(largest < 1e-12 * force_scale());
 }
 
+TEST_CASE("hourglass: stress layers slide on held fixed layers without a spring",
+          "[verification][hourglass]") {
+  // The upper half stress-boundary particles, the lower half held fixed: a surround's layers.
+  // The stress layers slide along x by a tenth of a spacing, a jump at the face that a spring
+  // across it would resist ever more stiffly as dx falls (issue #17: the plate with a hole
+  // read 33-48 % low at alpha 1 so). Each half moves rigidly, so no spring may act.
+  Simulation<2> sim = free_square();
+  auto& s = sim.particles();
+  const auto upper = [&](Index i) {
+    return s.real(Field::initial_position, 1)[i] > kSide * kDx / 2;
+  };
+  for (Index i = 0; i < s.size(); ++i)
+    s.integer(Field::role)[i] = static_cast<Index>(upper(i) ? Role::stress_boundary : Role::fixed);
+  rates_at(sim, [&](const Vec<2>& x0, Index i) {
+    return Vec<2>(x0 + Vec<2>(upper(i) ? 0.1 * kDx : 0.0, 0.0));
+  });
+  Real largest = 0;
+  for (Index i = 0; i < s.size(); ++i)
+    if (upper(i)) largest = std::max(largest, acceleration(sim, i).norm());
+  INFO("largest |a| / (E / rho dx) on the stress layers " << largest / force_scale());
+  // Round-off, as for an affine motion; a spring across the face gives some 1e-2.
+  CHECK(largest < 1e-12 * force_scale());
+}
+
 TEST_CASE("hourglass in 3D: no force for an affine motion, a push back for the mode",
           "[verification][hourglass]") {
   constexpr int side = 7;

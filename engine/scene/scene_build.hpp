@@ -174,10 +174,10 @@ void apply_initial_stress(ParticleStore<D>& store, const Scene& scene,
   const std::vector<Material> materials = built_materials(scene);
   std::vector<ConstitutiveModel> models(materials.begin(), materials.end());
   const std::vector<SceneBody> bodies = expanded_bodies(scene);
-  for (std::size_t k = 0; k < bodies.size(); ++k) {
-    const SceneBody& b = bodies[k];
+  for (std::size_t body = 0; body < bodies.size(); ++body) {
+    const SceneBody& b = bodies[body];
     const Material& m = materials[b.material_index];
-    for (Index i = k == 0 ? 0 : body_end[k - 1]; i < body_end[k]; ++i) {
+    for (Index i = body == 0 ? 0 : body_end[body - 1]; i < body_end[body]; ++i) {
       const Real height = store.position_of(i)[D - 1];
       Real tau[ND];
       if (scene.geostatic && scene.geostatic->initial) {

@@ -146,9 +146,10 @@ inline constexpr KeySpec kBodyKeys[] = {
      .fallback = kOptional,
      .help = "2D, instead of `box`: particles on rings r = inner_radius + (k + 1/2) dx about "
              "`centre`, a multiple of four on each, about dx apart, each of volume dx times "
-             "its arc. They replace the particles of every box body within outer_radius, so a "
-             "curved free face at inner_radius is followed by the particles, not stepped by "
-             "the lattice",
+             "its arc, out to the edge (outer_radius rounded to whole rings); nothing within "
+             "inner_radius. They take the place of the sites of the one solid box body of "
+             "their material that holds them, and the seam is relaxed, so that a curved free "
+             "face is followed by the particles, not stepped by the lattice",
      .default_note = "none"},
     {.table = "bodies.rings",
      .name = "centre",
@@ -159,14 +160,14 @@ inline constexpr KeySpec kBodyKeys[] = {
      .name = "inner_radius",
      .kind = KeyKind::number,
      .unit = "m",
-     .help = "the inner face (a hole when nothing else fills it)",
+     .help = "the inner face: a hole, nothing laid within it",
      .lower = at_least(0)},
     {.table = "bodies.rings",
      .name = "outer_radius",
      .kind = KeyKind::number,
      .unit = "m",
-     .help = "where the rings end and the box bodies' lattice takes over; at least one dx "
-             "beyond inner_radius",
+     .help = "where the rings end and their host's lattice takes over, rounded to whole "
+             "rings; at least one dx beyond inner_radius",
      .lower = above(0)},
     {.table = "bodies",
      .name = "velocity",

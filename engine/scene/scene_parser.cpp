@@ -18,6 +18,7 @@
 #include "engine/scene/key_table.hpp"
 #include "engine/scene/scene_bodies.hpp"
 #include "engine/scene/scene_text.hpp"
+#include "engine/scene/scene_warnings.hpp"
 #include "engine/scene/scene_writer.hpp"
 #include "engine/scene/toml_reader.hpp"
 #include "engine/sim/ring_fill.hpp"
@@ -483,6 +484,53 @@ void read_safety(const TomlReader& root, Scene& scene) {
   scene.safety = safety;
 }
 
+double rings_edge_of(const SceneRings& r, double dx) {
+  return r.inner_radius + std::round((r.outer_radius - r.inner_radius) / dx) * dx;
+}
+
+// A rings body takes the place of its host's sites within its edge: the disc to the edge lies
+// within one solid box body of the rings' material and meets no other body, so that no
+// layer, wall or other soil is silently replaced and no ring is laid in empty space.
+void check_rings_host(const TomlReader& t, const std::vector<SceneBody>& filled, std::size_t a,
+                      double dx) {
+  const SceneBody& body = filled[a];
+  const SceneRings& r = *body.rings;
+  const double edge = rings_edge_of(r, dx);
+  const SceneBox disc{{r.centre[0] - edge, r.centre[1] - edge},
+                      {r.centre[0] + edge, r.centre[1] + edge}};
+  if (body.role != Role::solid) t.fail("role", "a rings body is solid");
+  std::vector<std::string> hosts, reached, others;
+  for (std::size_t b = 0; b < filled.size(); ++b) {
+    if (b == a) continue;
+    if (const auto& q = filled[b].rings) {
+      if (std::hypot(r.centre[0] - q->centre[0], r.centre[1] - q->centre[1]) <
+          edge + rings_edge_of(*q, dx))
+        others.push_back(filled[b].name);
+      continue;
+    }
+    if (!overlap(disc, filled[b].box, 1e-9 * dx)) continue;
+    const bool same_soil =
+        filled[b].role == Role::solid && filled[b].material_index == body.material_index;
+    if (!same_soil)
+      others.push_back(filled[b].name);
+    else if (inside(disc, filled[b].box))
+      hosts.push_back(filled[b].name);
+    else
+      reached.push_back(filled[b].name);
+  }
+  const std::string rule = "': rings lie within one solid box body of their material";
+  const std::string what =
+      "'" + body.name + "' (to its edge at r = " + detail::format_number(edge) + " m) ";
+  if (!others.empty())
+    t.fail("rings", what + "overlaps body '" + others.front() + rule);
+  else if (!reached.empty())
+    t.fail("rings", what + "reaches past body '" + reached.front() + rule);
+  else if (hosts.size() != 1)
+    t.fail("rings", what +
+                        "lies within no solid box body of its material: rings take the "
+                        "place of a box body's sites");
+}
+
 void read_bodies(const TomlReader& root, Scene& scene) {
   const auto tables = root.tables(key(kRootKeys, "bodies"));
   std::vector<bool> clean;
@@ -509,20 +557,14 @@ void read_bodies(const TomlReader& root, Scene& scene) {
       if (!filled[a].rings && !holds_shared_site(filled[a].box, scene.spacing))
         tables[table_of[a]].fail(
             "box", "'" + filled[a].name + "' holds no site of the shared lattice (scene.lattice)");
-  // Rings take the place of the boxes' sites within them; two rings bodies may not meet.
   for (std::size_t a = 0; a < filled.size(); ++a)
-    for (std::size_t b = 0; b < a; ++b) {
-      const auto& p = filled[a].rings;
-      const auto& q = filled[b].rings;
-      if (p && q &&
-          std::hypot(p->centre[0] - q->centre[0], p->centre[1] - q->centre[1]) <
-              p->outer_radius + q->outer_radius)
-        tables[table_of[a]].fail("rings",
-                                 "'" + filled[a].name + "' overlaps body '" + filled[b].name + "'");
-      if (!p && !q && overlap(filled[a].box, filled[b].box, 1e-9 * scene.spacing))
+    for (std::size_t b = 0; b < a; ++b)
+      if (!filled[a].rings && !filled[b].rings &&
+          overlap(filled[a].box, filled[b].box, 1e-9 * scene.spacing))
         tables[table_of[a]].fail(table_of[a] == table_of[b] ? "surround" : "box",
                                  "'" + filled[a].name + "' overlaps body '" + filled[b].name + "'");
-    }
+  for (std::size_t a = 0; a < filled.size(); ++a)
+    if (filled[a].rings) check_rings_host(tables[table_of[a]], filled, a, scene.spacing);
 }
 
 void read_excavation_parts(const TomlReader& root, Scene& scene, const TomlReader& meta) {

@@ -47,6 +47,7 @@ inline std::vector<std::string> fragile_setup_warnings(const Scene& scene) {
                   "particles overlapping; below 1.2 the sums have few neighbours)");
   const std::string reach = "the kernel's support 2h = " + format_number(support) + " m";
   for (const auto& b : scene.bodies) {
+    if (b.rings) continue;  // its box only bounds it; the parser checks its host
     if (scene.lattice == Lattice::bodies)
       for (std::size_t d = 0; d < b.box.lower.size(); ++d) {
         const double cells = (b.box.upper[d] - b.box.lower[d]) / dx;

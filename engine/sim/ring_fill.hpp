@@ -7,13 +7,14 @@
 // The layout: ring k at r = inner + (k + 1/2) dx for k < round((outer - inner) / dx), with
 // m = 4 round(2 pi r / (4 dx)) particles at angles (i + 1/2) 2 pi / m, so that the layout is
 // symmetric about both axes through the centre and no particle sits on them; each has the
-// volume dx 2 pi r / m, so the rings' mass is the annulus'. The rings end at the edge
-// inner + round((outer - inner) / dx) dx, and box bodies keep their lattice sites at r >= edge:
-// cells whose centres lie beyond a circle cover its outside on average,
-// so the seam neither gains nor loses mass.
+// volume dx 2 pi r / m, so that as laid the rings' mass is the annulus'. The rings end at the
+// edge inner + round((outer - inner) / dx) dx, and their host keeps its lattice sites at
+// r >= edge: cells whose centres lie beyond a circle cover its outside on average. The seam
+// is then relaxed (relax_ring_seams, below), and its volumes follow its layout.
 #pragma once
 
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <vector>
 
@@ -86,15 +87,54 @@ inline Index fill_rings(ParticleStore<2>& store, const Rings& rings, Real dx,
 
 namespace iksph {
 
-// The seam where the rings meet the lattice is an irregular layout: gaps and near pairs a
-// half spacing apart, where the kernel sums lose their zeroth-order balance and a uniform
-// stress pushes. Relaxing it: the particles within 1.5 dx of the rings' edge shift down the
-// gradient of their number density (Lind et al. 2012's shifting, delta x = -h^2/2 grad C,
-// at most dx / 10 a pass), the rest held; then each relaxed particle's volume is the
-// lattice's times the lattice's kernel sum over its own, so the seam's mass follows its
-// layout.
+// The seam where the rings meet the lattice is an irregular layout: gaps and near pairs, where
+// the kernel sums lose their zeroth-order balance and a uniform stress pushes. Relaxing it:
+// the solid particles within 2 dx of the rings' edge (no ring lies at 2 dx, so no ring is
+// split by round-off) whose supports are full shift down the gradient of their number density
+// (Lind et al. 2012's shifting, delta x = -h^2/2 grad C, at most dx / 10 a pass and dx / 2 in
+// all), the rest held: walls, fixed and stress layers, and particles at a free face, whose
+// one-sided support would push them out. Then each shifted particle's volume is the lattice's
+// times the lattice's kernel sum over its own, so the seam's mass follows its layout.
+namespace ring_seam {
+
+inline constexpr Real kBand = 2;            // spacings either side of the edge
+inline constexpr Real kLargestShift = 0.5;  // spacings, in all
+inline constexpr Real kFullSupport = 0.8;   // of the lattice's kernel sum
+
+// The candidates near the band, bucketed in square cells of `size` by their laid positions: a
+// particle's partners within the support, wherever the shifts take the two, lie in the 3 x 3
+// cells about its own.
+class Buckets {
+ public:
+  Buckets(const ParticleStore<2>& store, std::vector<Index> members, Real size) : size_(size) {
+    for (Index i : members)
+      cells_[key(store.position_of(i))].push_back(i);
+  }
+  template <class Visit>
+  void near(const Vec<2>& laid, Visit&& visit) const {
+    const long cx = cell(laid[0]), cy = cell(laid[1]);
+    for (long a = cx - 1; a <= cx + 1; ++a)
+      for (long b = cy - 1; b <= cy + 1; ++b)
+        if (const auto it = cells_.find(pack(a, b)); it != cells_.end())
+          for (Index j : it->second)
+            visit(j);
+  }
+
+ private:
+  long cell(Real x) const { return static_cast<long>(std::floor(x / size_)); }
+  static long long pack(long a, long b) {
+    return (static_cast<long long>(a) << 32) ^ (b & 0xffffffff);
+  }
+  long long key(const Vec<2>& x) const { return pack(cell(x[0]), cell(x[1])); }
+  Real size_;
+  std::map<long long, std::vector<Index>> cells_;
+};
+
+}  // namespace ring_seam
+
 inline void relax_ring_seams(ParticleStore<2>& store, const std::vector<Rings>& all_rings, Real dx,
                              Real h_ratio, int passes = 30) {
+  using namespace ring_seam;
   const CubicSpline<2> kernel(h_ratio * dx);
   const Real reach = kernel.support();
   Real lattice_sum = 0;  // sum_j W_ij over a square lattice, j = i included
@@ -102,34 +142,58 @@ inline void relax_ring_seams(ParticleStore<2>& store, const std::vector<Rings>& 
   for (int a = -n; a <= n; ++a)
     for (int b = -n; b <= n; ++b)
       lattice_sum += kernel.value(dx * std::hypot(Real(a), Real(b)));
+  const auto role = store.integer(Field::role);
   for (const Rings& rings : all_rings) {
     const Real edge = rings_edge(rings, dx);
-    std::vector<Index> near, moving;  // candidates within reach of the band; the band
-    for (Index i = 0; i < store.size(); ++i) {
-      const Real off = std::abs((store.position_of(i) - rings.centre).norm() - edge);
-      if (off < 1.5 * dx + reach) near.push_back(i);
-      if (off < 1.5 * dx) moving.push_back(i);
-    }
-    const auto density_gradient = [&](Index i, Real& sum) {
+    std::vector<Index> candidates;
+    for (Index i = 0; i < store.size(); ++i)
+      if (std::abs((store.position_of(i) - rings.centre).norm() - edge) <
+          (kBand + kLargestShift) * dx + reach)
+        candidates.push_back(i);
+    const Buckets buckets(store, candidates, reach + 2 * kLargestShift * dx);
+    std::vector<Vec<2>> laid;
+    for (Index i : candidates)
+      laid.push_back(store.position_of(i));
+    // Where the candidate i is in `candidates`, for its laid position.
+    std::map<Index, std::size_t> slot;
+    for (std::size_t k = 0; k < candidates.size(); ++k)
+      slot[candidates[k]] = k;
+    const auto kernel_sums = [&](Index i, Real& sum) {
       Vec<2> g = Vec<2>::Zero();
       sum = 0;
       const Vec<2> xi = store.position_of(i);
-      for (Index j : near) {
+      buckets.near(laid[slot[i]], [&](Index j) {
         const Vec<2> xij = xi - store.position_of(j);
         const Real r = xij.norm();
-        if (r >= reach) continue;
+        if (r >= reach) return;
         sum += kernel.value(r);
         if (j != i) g += dx * dx * kernel.gradient_factor(r) * xij;
-      }
+      });
       return g;
     };
+    std::vector<Index> moving;
+    for (Index i : candidates) {
+      Real sum = 0;
+      (void)kernel_sums(i, sum);
+      const bool in_band =
+          std::abs((store.position_of(i) - rings.centre).norm() - edge) < kBand * dx;
+      if (in_band && role[i] == static_cast<Index>(Role::solid) &&
+          sum >= kFullSupport * lattice_sum)
+        moving.push_back(i);
+    }
     std::vector<Vec<2>> shift(moving.size());
     for (int pass = 0; pass < passes; ++pass) {
       for (std::size_t k = 0; k < moving.size(); ++k) {
         Real sum = 0;
-        Vec<2> s = -Real(0.5) * kernel.h() * kernel.h() * density_gradient(moving[k], sum);
+        Vec<2> s = -Real(0.5) * kernel.h() * kernel.h() * kernel_sums(moving[k], sum);
         if (s.norm() > dx / 10) s *= dx / 10 / s.norm();
-        shift[k] = s;
+        const Vec<2> from = laid[slot[moving[k]]];
+        const Vec<2> to = store.position_of(moving[k]) + s;
+        const Real moved = (to - from).norm();
+        shift[k] = moved > kLargestShift * dx
+                       ? Vec<2>(from + (to - from) * (kLargestShift * dx / moved) -
+                                store.position_of(moving[k]))
+                       : s;
       }
       for (std::size_t k = 0; k < moving.size(); ++k)
         for (int d = 0; d < 2; ++d)
@@ -137,7 +201,7 @@ inline void relax_ring_seams(ParticleStore<2>& store, const std::vector<Rings>& 
     }
     for (Index i : moving) {
       Real sum = 0;
-      (void)density_gradient(i, sum);
+      (void)kernel_sums(i, sum);
       store.real(Field::mass)[i] = store.real(Field::density)[i] * dx * dx * lattice_sum / sum;
     }
   }

@@ -547,7 +547,8 @@ void Simulation<D>::add_hourglass_forces() {
   // The springs act between particles of one material, and not across the face between
   // stress-boundary particles and the rest: the stress layers slide on the held fixed layers
   // outside them (a jump in the displacement, which a spring a spacing long resists ever more
-  // stiffly as dx falls: the plate with a hole read 33-48 % low at alpha 1 with it).
+  // stiffly as dx falls: the plate with a hole's first row read 39-53 % low at the pole, 51-69 %
+  // on the axis, at alpha 1 with it).
   const auto role = store_.integer(Field::role);
   const Index stress_group = static_cast<Index>(materials_.size());
   hourglass_group_.resize(n);

@@ -6,9 +6,9 @@
 # rings, positive: the particles read above the FE's magnitude):
 #   lattice a = 10 dx   paper: pole 21 % low, axis 13 % low; corrected 15 %, 11 %
 #   lattice a = 20 dx   paper: 25 %, 21 % (no convergence); corrected 13.5 %, 12 %
-#   rings   a = 10 dx   corrected: pole -1.4 %, axis +0.3 %, the row's RMS 1.6 %; paper -8.7, -0.4
-#   rings   a = 20 dx   corrected: pole -2.7 %, axis -3.7 %, RMS 1.7 %; paper -15, -12
-#   rows 2-4 behind the edge, on rings, corrected: mean size 6.0 % at 10 dx, 2.0 % at 20 dx
+#   rings   a = 10 dx   corrected: pole -0.9 %, axis +0.0 %, the row's RMS 1.6 %; paper -8.4, -1.1
+#   rings   a = 20 dx   corrected: pole -2.8 %, axis -3.8 %, RMS 1.7 %; paper -16, -12
+#   rows 2-4 behind the edge, on rings, corrected: mean size 6.8 % at 10 dx, 1.9 % at 20 dx
 # The lattice's staircase is what holds the first row low (cases/README.md, "Corrected
 # formulation"); on rings the corrected formulation meets the issue's 10 %. The first row's
 # few per cent do not fall from 10 to 20 dx (the formulations' own equilibrium on rings,
@@ -20,7 +20,7 @@ trap 'rm -rf "$work"' EXIT
 dx=0.01
 [ "${3:-}" = "--fine" ] && dx=0.005
 reference="$2/cases/reference/plate_hole"
-compare() {  # NAME SCENE DX FORMULATION
+compare() {  # BINARY SCENE DX FORMULATION NAME
   "$1" run "$SRC/cases/$2.toml" --out "$work/$5" --quiet --no-figures \
     --set physics.formulation=$4 --set scene.spacing=$3
   /usr/bin/python3 "$SRC/tests/verification/compare_plate_hole.py" "$work/$5" "$reference" $3 \
@@ -55,8 +55,8 @@ for where in ("pole", "axis"):
     # a regression of the corrected pair force shows as 0.2 and more (the paper's own).
     bound = {0.01: {"pole": 0.17, "axis": 0.135}, 0.005: {"pole": 0.155, "axis": 0.145}}[dx]
     check(c < bound[where], f"{where}: corrected {c:.3f} below {bound[where]}")
-    # On rings: the issue's 10 % at both resolutions (measured 0.014 / 0.003 at 10 dx, 0.027 /
-    # 0.037 at 20 dx; the lattice's 0.15 is what a lost ring layout would show).
+    # On rings: the issue's 10 % at both resolutions (measured 0.009 / 0.000 at 10 dx, 0.028 /
+    # 0.038 at 20 dx; the lattice's 0.15 is what a lost ring layout would show).
     r = abs(rings[where]["error"])
     check(r < 0.10, f"{where}: corrected on rings {r:.3f} within the issue's 0.10")
 # The whole first ring, RMS over the FE peak: measured 0.016 at 10 dx, 0.017 at 20 dx.
@@ -64,8 +64,8 @@ check(rings["ring"]["rms_error"] < 0.05, f"rings: first row RMS {rings['ring']['
 if os.path.exists(f"{work}/rings_coarse.json"):
     coarse = load("rings_coarse")
     fine_rows, coarse_rows = rings["rows_2_to_4"]["mean_size"], coarse["rows_2_to_4"]["mean_size"]
-    # Converging behind the edge: rows 2-4 at the pole and on the axis, 0.060 at 10 dx and
-    # 0.020 at 20 dx; first order would give 0.030, so 0.04 still says "falling", not "level".
+    # Converging behind the edge: rows 2-4 at the pole and on the axis, 0.068 at 10 dx and
+    # 0.019 at 20 dx; first order would give 0.034, so 0.04 still says "falling", not "level".
     check(fine_rows < 0.04 and fine_rows < coarse_rows,
           f"rings: rows 2-4 off by {fine_rows:.3f} at 20 dx, {coarse_rows:.3f} at 10 dx")
 sys.exit(1 if failures else 0)

@@ -5,10 +5,10 @@ hole's edge, where the stress concentrates (issue #17: free faces).
 
 usage: compare_plate_hole.py RUN_DIR REFERENCE_DIR DX [--within FRACTION]
 
-Each particle is compared with the finite-element stress at its own starting point (the
+Each particle is compared with the finite-element stress at the point where it was laid (the
 reference's fe_at_particles_dx*.csv for the lattice of cases/plate_hole.toml,
-fe_at_rings_dx*.csv for the rings of cases/plate_hole_rings.toml); the displacements (some 1e-4
-of the plate) are far below a spacing, so the nearest sample point is the particle's. Reported,
+fe_at_rings_dx*.csv for the rings of cases/plate_hole_rings.toml; the displacements, some 1e-4
+of the plate, are far below a spacing). Reported,
 as fractions of the FE value there:
 - pole: the mean of the four particles nearest the hole's poles (0.25, 0.25 +- a), where
   sigma_tt = sigma_xx is the compressive peak (FE -4.5 P there at dx 0.01, -4.8 P on the edge);
@@ -93,7 +93,8 @@ def edge_errors(at, first, sph_tt, fe_tt, dx):
         across = np.abs(at[:, 1 - axis] - CENTRE[1 - axis])
         nearest = first & (across < dx)
         if nearest.sum() != 4:
-            print(f"expected 4 first-row particles at the {name}, found {nearest.sum()}")
+            print(f"expected 4 first-row particles at the {name}, found {nearest.sum()}",
+                  file=sys.stderr)
             return None
         sph, fe = sph_tt[nearest].mean(), fe_tt[nearest].mean()
         out[name] = dict(sph_over_P=sph / 1e6, fe_over_P=fe / 1e6, error=(sph - fe) / abs(fe))
@@ -130,9 +131,12 @@ def compare(run_dir, reference_dir, dx):
     xy = points[plate, :2]
     stress = arrays["stress"][plate]  # Voigt xx yy zz xy yz zx
     sph_s = stress[:, [0, 1, 3]]
-    # Each particle's sample point: the nearest, within a twentieth of a spacing (the
-    # displacements, some 1e-4 of the plate, are far below that; the points are dx apart).
-    distance, nearest = nearest_points(fe_xy, xy)
+    # Each particle's sample point: the nearest to where it was laid (its position less its
+    # displacement), within a twentieth of a spacing; the points are dx apart, or 0.007 dx
+    # where a ring's and the lattice's meet near the axes, which the laid positions tell apart.
+    # The seam's relaxed particles, which the reference does not sample, are not compared.
+    laid = xy - arrays["displacement"][plate, :2]
+    distance, nearest = nearest_points(fe_xy, laid)
     sph_k = np.flatnonzero(distance < 0.05 * dx)
     fe_k = nearest[sph_k]
     at = fe_xy[fe_k]

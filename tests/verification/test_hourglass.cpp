@@ -74,7 +74,7 @@ TEST_CASE("hourglass: stress layers slide on held fixed layers without a spring"
   // The upper half stress-boundary particles, the lower half held fixed: a surround's layers.
   // The stress layers slide along x by a tenth of a spacing, a jump at the face that a spring
   // across it would resist ever more stiffly as dx falls (issue #17: the plate with a hole
-  // read 33-48 % low at alpha 1 so). Each half moves rigidly, so no spring may act.
+  // read 39-69 % low at alpha 1 so). Each half moves rigidly, so no spring may act.
   Simulation<2> sim = free_square();
   auto& s = sim.particles();
   const auto upper = [&](Index i) {

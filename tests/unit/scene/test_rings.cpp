@@ -88,7 +88,8 @@ TEST_CASE("rings hold the annulus' mass, four-fold symmetric", "[scene][rings]")
 namespace {
 
 // The seam's layout: the worst departure of the kernel sum of volumes, sum_j V_j W_ij, from 1
-// over the particles within 1.5 dx of the rings' edge, and the nearest pair there.
+// over the particles within 2 dx + 2h of the rings' edge (the band that moves, and the held
+// particles whose supports reach into it), and the nearest pair there.
 struct SeamLayout {
   Real worst_unity = 0, nearest_pair = 1;
 };
@@ -98,12 +99,13 @@ SeamLayout seam_layout(const ParticleStore<2>& store, Real dx, Real h, Real edge
   const Vec<2> centre(0.25, 0.25);
   SeamLayout out;
   for (Index i = 0; i < store.size(); ++i) {
-    if (std::abs((store.position_of(i) - centre).norm() - edge) >= 1.5 * dx) continue;
+    const Real r = (store.position_of(i) - centre).norm();
+    if (std::abs(r - edge) >= 2 * dx + 2 * h || r - 0.1 < 2 * h) continue;  // not the hole's
     Real unity = 0;
     for (Index j = 0; j < store.size(); ++j) {
-      const Real r = (store.position_of(i) - store.position_of(j)).norm();
-      unity += store.real(Field::mass)[j] / store.real(Field::density)[j] * kernel.value(r);
-      if (j != i) out.nearest_pair = std::min(out.nearest_pair, r);
+      const Real rij = (store.position_of(i) - store.position_of(j)).norm();
+      unity += store.real(Field::mass)[j] / store.real(Field::density)[j] * kernel.value(rij);
+      if (j != i) out.nearest_pair = std::min(out.nearest_pair, rij);
     }
     out.worst_unity = std::max(out.worst_unity, std::abs(unity - 1));
   }
@@ -139,9 +141,9 @@ TEST_CASE("a rings body takes the place of the plate's lattice within its edge",
   CHECK(mass / 2500.0 == Approx(area).epsilon(0.005));
 
   // The scene's fill relaxes the seam: its kernel sums nearer a partition of unity, with no
-  // pair brought nearer. Measured: the worst |sum_j V_j W_ij - 1| 0.114 as laid, 0.018
-  // relaxed; the nearest pair 0.664 dx and 0.666 dx. A quarter leaves room for round-off of
-  // the passes, not for a relaxation that does nothing.
+  // pair brought nearer. Measured: the worst |sum_j V_j W_ij - 1| 0.114 as laid, 0.012
+  // relaxed; the nearest pair 0.664 dx and 0.743 dx. A quarter leaves room for round-off of
+  // the passes, not for a relaxation that does nothing (the masses reset alone: 0.050).
   const FilledBodies<2> filled = fill_bodies<2>(scene);
   REQUIRE(filled.body_end == std::vector<Index>{plate_end, laid.size()});
   const SeamLayout before = seam_layout(laid, 0.01, 0.013, 0.15);
@@ -150,6 +152,14 @@ TEST_CASE("a rings body takes the place of the plate's lattice within its edge",
                   << after.worst_unity << ", " << after.nearest_pair);
   CHECK(after.worst_unity < 0.25 * before.worst_unity);
   CHECK(after.nearest_pair >= before.nearest_pair - 1e-12);
+  Real relaxed_mass = 0;
+  for (Index i = 0; i < filled.store.size(); ++i)
+    relaxed_mass += filled.store.real(Field::mass)[i];
+  // The seam's volumes follow its layout: measured, the plate less the hole is 0.42 % light
+  // as laid (the lattice's count of the circle), 0.15 % light relaxed (the gaps filled).
+  INFO("mass laid " << mass << " kg/m, relaxed " << relaxed_mass << ", the area's "
+                    << 2500.0 * area);
+  CHECK(std::abs(relaxed_mass / (2500.0 * area) - 1) < 0.0025);
   CHECK(filled.store.size() == estimated_particle_count(scene) - (2500 - plate_end));
 }
 
@@ -177,6 +187,10 @@ TEST_CASE("the scene reader refuses rings it cannot build", "[scene][rings]") {
   refused(plate_with_rings(kHoleRings,
                            "[[bodies]]\nname = \"second\"\nmaterial = \"rock\"\nrings = { centre "
                            "= [0.3, 0.25], inner_radius = 0.0, outer_radius = 0.05 }\n"),
-          "'second' overlaps body 'edge'");
+          "overlaps body 'edge'");
+  refused(plate_with_rings(
+              "rings = { centre = [0.25, 0.25], inner_radius = 0.1, outer_radius = 0.3 }"),
+          "reaches past body 'plate'");
+  refused(plate_with_rings(kHoleRings + "\nrole = \"wall\""), "a rings body is solid");
   refused(plate_with_rings("velocity = [0, 0]"), "missing required key 'bodies[1].box'");
 }

@@ -8,6 +8,7 @@
 
 #include "engine/boundaries/boundary_layers.hpp"
 #include "engine/scene/scene.hpp"
+#include "engine/sim/ring_fill.hpp"
 
 namespace iksph {
 
@@ -52,6 +53,11 @@ inline std::vector<SceneBody> with_surround(const SceneBody& body, int dimension
                                     : detail::surrounding_bodies<3>(body, spacing))
     out.push_back(std::move(layer));
   return out;
+}
+
+// A rings body's rings as the fill lays them.
+inline Rings to_rings(const SceneRings& r) {
+  return Rings{Vec<2>(r.centre[0], r.centre[1]), r.inner_radius, r.outer_radius};
 }
 
 // The bodies as they fill: each body, then the layers of its `surround`.

@@ -9,7 +9,6 @@
 #include "engine/scene/scene_parser.hpp"
 #include "engine/sim/initial_conditions.hpp"
 #include "engine/sim/lattice_fill.hpp"
-#include "engine/sim/ring_fill.hpp"
 #include "engine/sim/simulation.hpp"
 
 namespace iksph {
@@ -32,9 +31,7 @@ std::vector<Rings> scene_rings(const std::vector<SceneBody>& bodies) {
   std::vector<Rings> out;
   if constexpr (D == 2)
     for (const auto& b : bodies)
-      if (b.rings)
-        out.push_back(Rings{Vec<2>(b.rings->centre[0], b.rings->centre[1]), b.rings->inner_radius,
-                            b.rings->outer_radius});
+      if (b.rings) out.push_back(to_rings(*b.rings));
   return out;
 }
 
@@ -46,7 +43,7 @@ void fill_body(ParticleStore<D>& store, const SceneBody& b, const Scene& scene,
   const FillSpec<D> spec{b.material_index, b.role, scene.materials[b.material_index].density};
   if constexpr (D == 2) {
     if (b.rings) {
-      fill_rings(store, scene_rings<2>({b}).front(), scene.spacing, spec);
+      fill_rings(store, to_rings(*b.rings), scene.spacing, spec);
       return;
     }
   }

@@ -21,7 +21,6 @@
 #include "engine/scene/scene_warnings.hpp"
 #include "engine/scene/scene_writer.hpp"
 #include "engine/scene/toml_reader.hpp"
-#include "engine/sim/ring_fill.hpp"
 
 namespace iksph {
 
@@ -484,10 +483,6 @@ void read_safety(const TomlReader& root, Scene& scene) {
   scene.safety = safety;
 }
 
-double rings_edge_of(const SceneRings& r, double dx) {
-  return r.inner_radius + std::round((r.outer_radius - r.inner_radius) / dx) * dx;
-}
-
 // A rings body takes the place of its host's sites within its edge: the disc to the edge lies
 // within one solid box body of the rings' material and meets no other body, so that no
 // layer, wall or other soil is silently replaced and no ring is laid in empty space.
@@ -495,7 +490,7 @@ void check_rings_host(const TomlReader& t, const std::vector<SceneBody>& filled,
                       double dx) {
   const SceneBody& body = filled[a];
   const SceneRings& r = *body.rings;
-  const double edge = rings_edge_of(r, dx);
+  const double edge = rings_edge(to_rings(r), dx);
   const SceneBox disc{{r.centre[0] - edge, r.centre[1] - edge},
                       {r.centre[0] + edge, r.centre[1] + edge}};
   if (body.role != Role::solid) t.fail("role", "a rings body is solid");
@@ -504,7 +499,7 @@ void check_rings_host(const TomlReader& t, const std::vector<SceneBody>& filled,
     if (b == a) continue;
     if (const auto& q = filled[b].rings) {
       if (std::hypot(r.centre[0] - q->centre[0], r.centre[1] - q->centre[1]) <
-          edge + rings_edge_of(*q, dx))
+          edge + rings_edge(to_rings(*q), dx))
         others.push_back(filled[b].name);
       continue;
     }
@@ -714,9 +709,7 @@ long estimated_particle_count(const Scene& scene) {
   double total = 0;
   for (const auto& b : expanded_bodies(scene)) {
     if (b.rings) {
-      const Rings rings{Vec<2>(b.rings->centre[0], b.rings->centre[1]), b.rings->inner_radius,
-                        b.rings->outer_radius};
-      total += static_cast<double>(ring_particle_count(rings, scene.spacing));
+      total += static_cast<double>(ring_particle_count(to_rings(*b.rings), scene.spacing));
       continue;
     }
     double n = 1;

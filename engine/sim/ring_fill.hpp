@@ -101,14 +101,14 @@ inline constexpr Real kBand = 2;            // spacings either side of the edge
 inline constexpr Real kLargestShift = 0.5;  // spacings, in all
 inline constexpr Real kFullSupport = 0.8;   // of the lattice's kernel sum
 
-// The candidates near the band, bucketed in square cells of `size` by their laid positions: a
-// particle's partners within the support, wherever the shifts take the two, lie in the 3 x 3
-// cells about its own.
+// The candidates near the band by their laid positions, as indices into that list, bucketed in
+// square cells of `size`: a particle's partners within the support, wherever the shifts take
+// the two, lie in the 3 x 3 cells about its own.
 class Buckets {
  public:
-  Buckets(const ParticleStore<2>& store, std::vector<Index> members, Real size) : size_(size) {
-    for (Index i : members)
-      cells_[key(store.position_of(i))].push_back(i);
+  Buckets(const std::vector<Vec<2>>& laid, Real size) : size_(size) {
+    for (std::size_t k = 0; k < laid.size(); ++k)
+      cells_[key(laid[k])].push_back(k);
   }
   template <class Visit>
   void near(const Vec<2>& laid, Visit&& visit) const {
@@ -116,8 +116,8 @@ class Buckets {
     for (long a = cx - 1; a <= cx + 1; ++a)
       for (long b = cy - 1; b <= cy + 1; ++b)
         if (const auto it = cells_.find(pack(a, b)); it != cells_.end())
-          for (Index j : it->second)
-            visit(j);
+          for (std::size_t k : it->second)
+            visit(k);
   }
 
  private:
@@ -127,7 +127,7 @@ class Buckets {
   }
   long long key(const Vec<2>& x) const { return pack(cell(x[0]), cell(x[1])); }
   Real size_;
-  std::map<long long, std::vector<Index>> cells_;
+  std::map<long long, std::vector<std::size_t>> cells_;
 };
 
 }  // namespace ring_seam
@@ -150,58 +150,55 @@ inline void relax_ring_seams(ParticleStore<2>& store, const std::vector<Rings>& 
       if (std::abs((store.position_of(i) - rings.centre).norm() - edge) <
           (kBand + kLargestShift) * dx + reach)
         candidates.push_back(i);
-    const Buckets buckets(store, candidates, reach + 2 * kLargestShift * dx);
     std::vector<Vec<2>> laid;
     for (Index i : candidates)
       laid.push_back(store.position_of(i));
-    // Where the candidate i is in `candidates`, for its laid position.
-    std::map<Index, std::size_t> slot;
-    for (std::size_t k = 0; k < candidates.size(); ++k)
-      slot[candidates[k]] = k;
-    const auto kernel_sums = [&](Index i, Real& sum) {
+    const Buckets buckets(laid, reach + 2 * kLargestShift * dx);
+    // The kernel sum and the number density's gradient at candidate k.
+    const auto kernel_sums = [&](std::size_t k, Real& sum) {
       Vec<2> g = Vec<2>::Zero();
       sum = 0;
-      const Vec<2> xi = store.position_of(i);
-      buckets.near(laid[slot[i]], [&](Index j) {
-        const Vec<2> xij = xi - store.position_of(j);
+      const Vec<2> xi = store.position_of(candidates[k]);
+      buckets.near(laid[k], [&](std::size_t kj) {
+        const Vec<2> xij = xi - store.position_of(candidates[kj]);
         const Real r = xij.norm();
         if (r >= reach) return;
         sum += kernel.value(r);
-        if (j != i) g += dx * dx * kernel.gradient_factor(r) * xij;
+        if (kj != k) g += dx * dx * kernel.gradient_factor(r) * xij;
       });
       return g;
     };
-    std::vector<Index> moving;
-    for (Index i : candidates) {
+    std::vector<std::size_t> moving;  // candidates that shift
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
       Real sum = 0;
-      (void)kernel_sums(i, sum);
-      const bool in_band =
-          std::abs((store.position_of(i) - rings.centre).norm() - edge) < kBand * dx;
-      if (in_band && role[i] == static_cast<Index>(Role::solid) &&
+      (void)kernel_sums(k, sum);
+      const bool in_band = std::abs((laid[k] - rings.centre).norm() - edge) < kBand * dx;
+      if (in_band && role[candidates[k]] == static_cast<Index>(Role::solid) &&
           sum >= kFullSupport * lattice_sum)
-        moving.push_back(i);
+        moving.push_back(k);
     }
     std::vector<Vec<2>> shift(moving.size());
     for (int pass = 0; pass < passes; ++pass) {
-      for (std::size_t k = 0; k < moving.size(); ++k) {
+      for (std::size_t m = 0; m < moving.size(); ++m) {
+        const std::size_t k = moving[m];
         Real sum = 0;
-        Vec<2> s = -Real(0.5) * kernel.h() * kernel.h() * kernel_sums(moving[k], sum);
+        Vec<2> s = -Real(0.5) * kernel.h() * kernel.h() * kernel_sums(k, sum);
         if (s.norm() > dx / 10) s *= dx / 10 / s.norm();
-        const Vec<2> from = laid[slot[moving[k]]];
-        const Vec<2> to = store.position_of(moving[k]) + s;
-        const Real moved = (to - from).norm();
-        shift[k] = moved > kLargestShift * dx
-                       ? Vec<2>(from + (to - from) * (kLargestShift * dx / moved) -
-                                store.position_of(moving[k]))
+        const Vec<2> now = store.position_of(candidates[k]);
+        const Vec<2> to = now + s;
+        const Real moved = (to - laid[k]).norm();
+        shift[m] = moved > kLargestShift * dx
+                       ? Vec<2>(laid[k] + (to - laid[k]) * (kLargestShift * dx / moved) - now)
                        : s;
       }
-      for (std::size_t k = 0; k < moving.size(); ++k)
+      for (std::size_t m = 0; m < moving.size(); ++m)
         for (int d = 0; d < 2; ++d)
-          store.real(Field::position, d)[moving[k]] += shift[k][d];
+          store.real(Field::position, d)[candidates[moving[m]]] += shift[m][d];
     }
-    for (Index i : moving) {
+    for (std::size_t k : moving) {
       Real sum = 0;
-      (void)kernel_sums(i, sum);
+      (void)kernel_sums(k, sum);
+      const Index i = candidates[k];
       store.real(Field::mass)[i] = store.real(Field::density)[i] * dx * dx * lattice_sum / sum;
     }
   }

@@ -188,9 +188,9 @@ TEST_CASE("the scene reader refuses rings it cannot build", "[scene][rings]") {
                            "[[bodies]]\nname = \"second\"\nmaterial = \"rock\"\nrings = { centre "
                            "= [0.3, 0.25], inner_radius = 0.0, outer_radius = 0.05 }\n"),
           "overlaps body 'edge'");
-  refused(plate_with_rings(
-              "rings = { centre = [0.25, 0.25], inner_radius = 0.1, outer_radius = 0.3 }"),
-          "reaches past body 'plate'");
+  refused(
+      plate_with_rings("rings = { centre = [0.25, 0.25], inner_radius = 0.1, outer_radius = 0.3 }"),
+      "reaches past body 'plate'");
   refused(plate_with_rings(kHoleRings + "\nrole = \"wall\""), "a rings body is solid");
   refused(plate_with_rings("velocity = [0, 0]"), "missing required key 'bodies[1].box'");
 }
